@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.25)
+project(shearbox_dem VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the physics tests run many thousands of steps.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Results must not depend on contraction choices the compiler makes per build:
+# no -ffast-math, and no fused multiply-add contraction, so that 1 and 2 threads agree bit for bit.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(GSL REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Catch2 2 REQUIRED)
+
+enable_testing()
+
+add_subdirectory(model)
+add_subdirectory(verification)
+add_subdirectory(apps)

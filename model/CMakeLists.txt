@@ -1,0 +1,13 @@
+# The physics library: no files, no command line.
+add_library(dem_model
+  materials/materials.cpp
+  particles/particles.cpp
+  contact/registry.cpp
+  walls/walls.cpp
+  neighbours/neighbour_list.cpp
+  bonds/bonds.cpp
+  integrate/system.cpp
+  experiments/impact.cpp
+)
+target_include_directories(dem_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dem_model PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

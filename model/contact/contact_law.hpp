@@ -1,0 +1,54 @@
+#pragma once
+// The contact-law concept. A law is a value type with a name, options, and
+//   ContactForce evaluate(const PairParams&, const ContactState&, ContactHistory&) const
+// It sees only the kinematics of one contact (computed once per pair by the caller) and its own
+// history, so the same law serves sphere-sphere and sphere-wall contacts and can be checked in
+// isolation. Adding a law: write the type, add it to `AllLaws` in registry.hpp.
+#include <concepts>
+#include <string_view>
+
+#include "core/vec.hpp"
+#include "materials/materials.hpp"
+
+namespace dem {
+
+// Kinematics of one contact, body i against body j (or a wall).
+// n points from i to j; vrel is the velocity of i's contact point relative to j's (spins included),
+// so vn = vrel.n > 0 while the bodies approach.
+struct ContactState {
+  double overlap = 0.0;  // delta_n = R_i + R_j - |x_j - x_i| (> 0 in contact)
+  Vec3 n = Vec3::UnitZ();
+  Vec3 vrel = Vec3::Zero();
+  double Rstar = 0.0;  // effective radius
+  double mstar = 0.0;  // effective mass
+  double dt = 0.0;
+};
+
+// Per-contact memory carried from step to step (and across neighbour-list rebuilds).
+// Its meaning is the law's: a tangential displacement or a tangential force.
+struct ContactHistory {
+  Vec3 tangential = Vec3::Zero();
+};
+
+// Result on body i (body j receives the opposite). normal: scalar along -n, positive = repulsive.
+struct ContactForce {
+  double normal = 0.0;
+  Vec3 tangential = Vec3::Zero();
+  Vec3 on_i(const Vec3& n) const { return tangential - normal * n; }
+};
+
+// How the tensile part of the normal damping near separation is treated (SPEC §1).
+enum class TensileDamping { keep, clip };
+
+template <class L>
+concept ContactLaw = requires(const L law, const PairParams& p, const ContactState& s, ContactHistory& h) {
+  { L::name } -> std::convertible_to<std::string_view>;
+  { L::description } -> std::convertible_to<std::string_view>;
+  { law.evaluate(p, s, h) } -> std::same_as<ContactForce>;
+  { law.tensile } -> std::convertible_to<TensileDamping>;
+};
+
+// sqrt(5/6), the EDEM damping prefactor (Tsuji et al. 1992 form as given in the EDEM theory guide).
+inline constexpr double sqrt_5_6 = 0.91287092917527685576;
+
+}  // namespace dem

@@ -1,0 +1,34 @@
+#include "contact/registry.hpp"
+
+namespace dem {
+
+namespace {
+template <std::size_t I = 0>
+std::optional<AnyLaw> find_law(std::string_view name, TensileDamping tensile) {
+  if constexpr (I == std::tuple_size_v<AllLaws>) {
+    return std::nullopt;
+  } else {
+    using L = std::tuple_element_t<I, AllLaws>;
+    if (L::name == name) {
+      L law;
+      law.tensile = tensile;
+      return AnyLaw{law};
+    }
+    return find_law<I + 1>(name, tensile);
+  }
+}
+}  // namespace
+
+std::vector<std::string> law_names() {
+  std::vector<std::string> out;
+  std::apply([&](auto... law) { (out.emplace_back(decltype(law)::name), ...); }, AllLaws{});
+  return out;
+}
+
+std::optional<AnyLaw> make_law(std::string_view name, TensileDamping tensile) { return find_law(name, tensile); }
+
+std::string_view law_name(const AnyLaw& law) {
+  return std::visit([](const auto& l) { return std::string_view(std::decay_t<decltype(l)>::name); }, law);
+}
+
+}  // namespace dem

@@ -1,0 +1,33 @@
+#pragma once
+// The registry of contact laws. `AllLaws` is the one list: the simulation's law variant, the
+// command-line names and the law-agnostic tests (TEMPLATE_LIST_TEST_CASE over AllLaws) all follow it.
+#include <optional>
+#include <string>
+#include <string_view>
+#include <tuple>
+#include <variant>
+#include <vector>
+
+#include "contact/hertz_mindlin.hpp"
+
+namespace dem {
+
+using AllLaws = std::tuple<HertzMindlinEDEM, HertzMindlinIncremental>;
+
+template <class Tuple>
+struct variant_of;
+template <class... L>
+struct variant_of<std::tuple<L...>> {
+  static_assert((ContactLaw<L> && ...), "every registered law must satisfy ContactLaw");
+  using type = std::variant<L...>;
+};
+using AnyLaw = variant_of<AllLaws>::type;
+
+inline constexpr std::string_view reference_law_name = HertzMindlinEDEM::name;
+
+std::vector<std::string> law_names();
+// The law with that name and the given tensile-damping option, or nullopt if no law has the name.
+std::optional<AnyLaw> make_law(std::string_view name, TensileDamping tensile = TensileDamping::keep);
+std::string_view law_name(const AnyLaw& law);
+
+}  // namespace dem

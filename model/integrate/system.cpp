@@ -1,0 +1,236 @@
+#include "integrate/system.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+namespace dem {
+
+ContactState pair_state(const Particles& p, std::size_t i, std::size_t j, double dt) {
+  ContactState s;
+  const Vec3 d = p.x[j] - p.x[i];
+  const double dist = d.norm();
+  s.overlap = p.radius[i] + p.radius[j] - dist;
+  s.n = d / dist;
+  const double half = 0.5 * s.overlap;
+  const double ri = p.radius[i] - half, rj = p.radius[j] - half;
+  s.vrel = (p.v[i] + p.w[i].cross(ri * s.n)) - (p.v[j] - p.w[j].cross(rj * s.n));
+  s.Rstar = 1.0 / (1.0 / p.radius[i] + 1.0 / p.radius[j]);
+  s.mstar = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
+  s.dt = dt;
+  return s;
+}
+
+void System::initialise() {
+  if (!(settings.dt > 0.0)) throw std::invalid_argument("settings.dt must be > 0");
+  materials.finalise();
+  for (std::size_t i = 0; i < particles.size(); ++i)
+    if (particles.material[i] < 0 || particles.material[i] >= materials.size())
+      throw std::invalid_argument("particle " + std::to_string(i) + " names a material that does not exist");
+  if (settings.skin <= 0.0 && particles.size() > 0)
+    settings.skin = 0.2 * *std::min_element(particles.radius.begin(), particles.radius.end());
+  neighbours_.skin = settings.skin;
+  const std::size_t nw = walls.size() * particles.size();
+  wall_history_.assign(nw, {});
+  wall_f_.assign(nw, Vec3::Zero());
+  wall_touching_.assign(nw, 0);
+  if (bonds.incidence.start.size() != particles.size() + 1) bonds.incidence.build(bonds.pair, particles.size());
+  initialised_ = true;
+  evaluate_forces();
+}
+
+void System::refresh_neighbours() {
+  if (!neighbours_.update(particles.x, particles.radius)) return;
+  const auto& old_pairs = neighbours_.previous_pairs();
+  // Carry each contact's history to its (i, j) key in the new, sorted list (a merge of two sorted lists).
+  const auto& fresh = neighbours_.pairs();
+  std::vector<ContactHistory> carried(fresh.size());
+  std::size_t a = 0;
+  for (std::size_t b = 0; b < fresh.size(); ++b) {
+    while (a < old_pairs.size() && old_pairs[a] < fresh[b]) ++a;
+    if (a < old_pairs.size() && old_pairs[a] == fresh[b]) carried[b] = history_[a];
+  }
+  history_ = std::move(carried);
+  pair_f_.assign(fresh.size(), Vec3::Zero());
+  pair_ti_.assign(fresh.size(), Vec3::Zero());
+  pair_tj_.assign(fresh.size(), Vec3::Zero());
+  touching_.assign(fresh.size(), 0);
+}
+
+template <class Law>
+void System::sphere_contacts(const Law& law) {
+  const auto& pairs = neighbours_.pairs();
+  const std::size_t np = pairs.size();
+  const double dt = settings.dt;
+  const Particles& p = particles;
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < np; ++k) {
+    const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+    const double reach = p.radius[i] + p.radius[j];
+    if ((p.x[j] - p.x[i]).squaredNorm() >= reach * reach) {
+      history_[k] = {};
+      touching_[k] = 0;
+      pair_f_[k] = pair_ti_[k] = pair_tj_[k] = Vec3::Zero();
+      continue;
+    }
+    const ContactState s = pair_state(p, i, j, dt);
+    const ContactForce c =
+        law.evaluate(materials.pair(p.material[i], p.material[j]), s, history_[k]);
+    const double half = 0.5 * s.overlap;
+    touching_[k] = 1;
+    pair_f_[k] = c.on_i(s.n);
+    pair_ti_[k] = ((p.radius[i] - half) * s.n).cross(c.tangential);
+    pair_tj_[k] = ((p.radius[j] - half) * s.n).cross(c.tangential);
+  }
+}
+
+template <class Law>
+void System::wall_contacts(const Law& law) {
+  const std::size_t nw = walls.size();
+  const double dt = settings.dt;
+  Particles& p = particles;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t w = 0; w < nw; ++w) {
+      const std::size_t slot = i * nw + w;
+      WallTouch t;
+      if (!touch(walls[w], p.x[i], p.radius[i], t)) {
+        wall_history_[slot] = {};
+        wall_touching_[slot] = 0;
+        wall_f_[slot] = Vec3::Zero();
+        continue;
+      }
+      // The wall is the limit of a huge, rigid, heavy sphere: R* = R, m* = m, same lever arm R - overlap/2.
+      const double lever = p.radius[i] - 0.5 * t.overlap;
+      ContactState s;
+      s.overlap = t.overlap;
+      s.n = t.n;
+      s.vrel = p.v[i] + p.w[i].cross(lever * t.n) - walls[w].velocity;
+      s.Rstar = p.radius[i];
+      s.mstar = p.mass[i];
+      s.dt = dt;
+      const ContactForce c = law.evaluate(materials.wall_pair(p.material[i], walls[w].material), s, wall_history_[slot]);
+      const Vec3 f = c.on_i(t.n);
+      wall_touching_[slot] = 1;
+      wall_f_[slot] = f;
+      p.f[i] += f;
+      p.t[i] += (lever * t.n).cross(c.tangential);
+    }
+  }
+}
+
+void System::evaluate_forces() {
+  if (!initialised_) throw std::logic_error("System::initialise() must be called before stepping");
+  Particles& p = particles;
+  const std::size_t n = p.size();
+  refresh_neighbours();
+
+  const double c = settings.viscous_damping;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.f[i] = p.mass[i] * settings.gravity + p.f_ext[i];
+    p.t[i] = p.t_ext[i];
+    if (c > 0.0) {
+      p.f[i] -= c * p.mass[i] * p.v[i];
+      p.t[i] -= c / p.inv_inertia[i] * p.w[i];
+    }
+  }
+
+  if (settings.particle_contacts) {
+    std::visit([&](const auto& l) { sphere_contacts(l); }, law);
+  } else {
+    std::fill(pair_f_.begin(), pair_f_.end(), Vec3::Zero());
+    std::fill(pair_ti_.begin(), pair_ti_.end(), Vec3::Zero());
+    std::fill(pair_tj_.begin(), pair_tj_.end(), Vec3::Zero());
+    std::fill(touching_.begin(), touching_.end(), 0);
+  }
+  update_bonds(bonds, p, settings.dt, time, bond_out_);
+
+  // Gather pass: each particle sums its pairs and bonds in increasing order.
+  const auto& pairs = neighbours_.pairs();
+  const Incidence& inc = neighbours_.incidence();
+  const Incidence& binc = bonds.incidence;
+  const bool have_bonds = bonds.size() > 0;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    for (std::uint32_t e = inc.start[i]; e < inc.start[i + 1]; ++e) {
+      const std::uint32_t k = inc.pair[e];
+      if (pairs[k].i == i) {
+        f += pair_f_[k];
+        t += pair_ti_[k];
+      } else {
+        f -= pair_f_[k];
+        t += pair_tj_[k];
+      }
+    }
+    if (have_bonds) {
+      for (std::uint32_t e = binc.start[i]; e < binc.start[i + 1]; ++e) {
+        const std::uint32_t k = binc.pair[e];
+        if (bonds.pair[k].i == i) {
+          f += bond_out_.f_i[k];
+          t += bond_out_.t_i[k];
+        } else {
+          f -= bond_out_.f_i[k];
+          t += bond_out_.t_j[k];
+        }
+      }
+    }
+    p.f[i] += f;
+    p.t[i] += t;
+  }
+
+  std::visit([&](const auto& l) { wall_contacts(l); }, law);
+  for (std::size_t w = 0; w < walls.size(); ++w) walls[w].force = Vec3::Zero();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t w = 0; w < walls.size(); ++w) walls[w].force -= wall_f_[i * walls.size() + w];
+}
+
+void System::step() {
+  if (!initialised_) initialise();
+  Particles& p = particles;
+  const double dt = settings.dt, h = 0.5 * dt;
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.motion[i] == Motion::free) {
+      p.v[i] += h * p.inv_mass[i] * p.f[i];
+      p.w[i] += h * p.inv_inertia[i] * p.t[i];
+    }
+    p.x[i] += dt * p.v[i];
+  }
+  for (Wall& w : walls) w.origin += dt * w.velocity;
+  time += dt;
+  ++steps;
+  evaluate_forces();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.motion[i] != Motion::free) continue;
+    p.v[i] += h * p.inv_mass[i] * p.f[i];
+    p.w[i] += h * p.inv_inertia[i] * p.t[i];
+  }
+}
+
+std::size_t System::contact_count() const {
+  return static_cast<std::size_t>(std::count(touching_.begin(), touching_.end(), std::uint8_t{1}));
+}
+std::size_t System::wall_contact_count() const {
+  return static_cast<std::size_t>(std::count(wall_touching_.begin(), wall_touching_.end(), std::uint8_t{1}));
+}
+
+double System::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < particles.size(); ++i)
+    e += 0.5 * particles.mass[i] * particles.v[i].squaredNorm() +
+         0.5 / particles.inv_inertia[i] * particles.w[i].squaredNorm();
+  return e;
+}
+
+double rayleigh_time_step(const System& s) {
+  double t = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < s.particles.size(); ++i)
+    t = std::min(t, rayleigh_time(s.materials.material(s.particles.material[i]), s.particles.radius[i]));
+  return t;
+}
+
+}  // namespace dem

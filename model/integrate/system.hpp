@@ -1,0 +1,86 @@
+#pragma once
+// A DEM system: particles, walls, bonds, one contact law, and the velocity-Verlet step.
+//
+// Force evaluation is two-pass so that it needs no atomics and gives the same bits for any thread
+// count: pass 1 evaluates every neighbour pair (and every bond) into per-pair arrays; pass 2 gathers,
+// for each particle, its pairs in increasing pair order. Contact histories live in a flat array
+// parallel to the sorted neighbour list and are carried across rebuilds by their (i, j) key.
+#include <cstdint>
+#include <vector>
+
+#include "bonds/bonds.hpp"
+#include "contact/registry.hpp"
+#include "materials/materials.hpp"
+#include "neighbours/neighbour_list.hpp"
+#include "particles/particles.hpp"
+#include "walls/walls.hpp"
+
+namespace dem {
+
+struct Settings {
+  double dt = 1e-5;               // time step [s]
+  Vec3 gravity = Vec3::Zero();    // [m/s^2]
+  double skin = 0.0;              // Verlet skin [m]; 0 = 0.2 x the smallest radius
+  double viscous_damping = 0.0;   // background damping rate c [1/s]: F -= c m v, T -= c I w (off by default)
+  bool particle_contacts = true;  // Hertz-Mindlin between particles (tests of bonds alone switch it off)
+};
+
+// Geometry and relative velocity of a sphere-sphere contact (n from i to j, common contact point).
+ContactState pair_state(const Particles& p, std::size_t i, std::size_t j, double dt);
+
+class System {
+ public:
+  Particles particles;
+  MaterialTable materials;
+  std::vector<Wall> walls;
+  BondStore bonds;
+  AnyLaw law = HertzMindlinEDEM{};
+  Settings settings;
+  double time = 0.0;
+  std::uint64_t steps = 0;
+
+  // Mixes material pairs, builds the neighbour list and evaluates the initial forces.
+  void initialise();
+  // One velocity-Verlet step: half kick, drift (particles and walls), forces, half kick.
+  void step();
+  void run(std::uint64_t n) {
+    for (std::uint64_t k = 0; k < n; ++k) step();
+  }
+  // One force evaluation at the current state. It advances contact and bond histories by dt, so call
+  // it once per step (step() does); tests that impose positions and velocities call it directly.
+  void evaluate_forces();
+
+  // Observers of the last force evaluation.
+  std::size_t contact_count() const;       // sphere-sphere pairs in contact
+  std::size_t wall_contact_count() const;  // sphere-wall contacts
+  const std::vector<Pair>& neighbour_pairs() const { return neighbours_.pairs(); }
+  std::uint64_t neighbour_builds() const { return neighbours_.builds(); }
+  // Contact force on i for neighbour pair k (zero if not in contact).
+  const Vec3& pair_force(std::size_t k) const { return pair_f_[k]; }
+  const ContactHistory& pair_history(std::size_t k) const { return history_[k]; }
+  // Force of wall w on particle p in the last evaluation.
+  const Vec3& wall_force_on(std::size_t p, std::size_t w) const { return wall_f_[p * walls.size() + w]; }
+  double kinetic_energy() const;  // translational + rotational [J]
+
+ private:
+  template <class Law>
+  void sphere_contacts(const Law& law);
+  template <class Law>
+  void wall_contacts(const Law& law);
+  void refresh_neighbours();
+
+  NeighbourList neighbours_;
+  std::vector<ContactHistory> history_;  // parallel to neighbours_.pairs()
+  std::vector<Vec3> pair_f_, pair_ti_, pair_tj_;
+  std::vector<std::uint8_t> touching_;
+  std::vector<ContactHistory> wall_history_;  // [particle * n_walls + wall]
+  std::vector<Vec3> wall_f_;
+  std::vector<std::uint8_t> wall_touching_;
+  BondOutput bond_out_;
+  bool initialised_ = false;
+};
+
+// Smallest Rayleigh time over the particles (SPEC §1).
+double rayleigh_time_step(const System& s);
+
+}  // namespace dem

@@ -1,0 +1,67 @@
+#pragma once
+// Materials and their per-pair mixing (SPEC §1), done once at set-up and never in the force loop.
+#include <string>
+#include <vector>
+
+namespace dem {
+
+struct Material {
+  std::string name = "material";
+  double young_modulus = 0.0;  // E [Pa]
+  double poisson_ratio = 0.0;  // nu [-], in (-1, 0.5)
+  double density = 0.0;        // rho [kg/m^3]
+  double shear_modulus() const { return young_modulus / (2.0 * (1.0 + poisson_ratio)); }
+};
+
+// Interaction properties of a pair of materials (sphere-sphere, or sphere-wall).
+struct Interaction {
+  double restitution = 0.5;  // e in (0, 1]
+  double friction = 0.5;     // Coulomb coefficient mu_s >= 0
+  double rolling_friction = 0.0;  // reserved for the rolling-resistance extension (0 = off)
+};
+
+// Everything a contact law needs about a material pair, mixed once.
+struct PairParams {
+  double Estar = 0.0;  // effective Young's modulus [Pa]
+  double Gstar = 0.0;  // effective shear modulus [Pa]
+  double beta = 0.0;   // EDEM damping ratio ln e / sqrt(ln^2 e + pi^2), <= 0
+  double mu = 0.0;     // Coulomb coefficient
+  double restitution = 1.0;
+};
+
+// 1/E* = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j
+double mixed_young(const Material& a, const Material& b);
+// G* = [(2-nu_i)/G_i + (2-nu_j)/G_j]^-1   (the paper prints (1-nu)/G without the inverse: a typo)
+double mixed_shear(const Material& a, const Material& b);
+// Rigid-wall limits: E* = E/(1-nu^2), G* = G/(2-nu)
+double wall_young(const Material& a);
+double wall_shear(const Material& a);
+// beta = ln e / sqrt(ln^2 e + pi^2)
+double damping_ratio(double restitution);
+
+// Rayleigh time step T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766), R the smallest radius (EDEM manual).
+double rayleigh_time(const Material& m, double radius);
+
+// Per-material-pair tables. Particles and walls both name a material index; a wall contact uses the
+// rigid-wall mixing of the particle's material and the interaction of the (particle, wall) pair.
+class MaterialTable {
+ public:
+  int add(const Material& m);  // returns the index
+  void set_interaction(int a, int b, const Interaction& in);  // symmetric
+  const Material& material(int i) const { return materials_.at(i); }
+  int size() const { return static_cast<int>(materials_.size()); }
+
+  // Mix all pairs; call after the last add/set_interaction and before the force loop.
+  void finalise();
+  const PairParams& pair(int a, int b) const { return pairs_[a * n_ + b]; }
+  const PairParams& wall_pair(int particle_mat, int wall_mat) const { return wall_pairs_[particle_mat * n_ + wall_mat]; }
+  const Interaction& interaction(int a, int b) const { return interactions_[a * n_ + b]; }
+
+ private:
+  std::vector<Material> materials_;
+  std::vector<Interaction> interactions_;  // n x n, grown on add
+  std::vector<PairParams> pairs_, wall_pairs_;
+  int n_ = 0;
+};
+
+}  // namespace dem

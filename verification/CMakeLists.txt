@@ -1,0 +1,20 @@
+# The verification catalogue (a library: the tests and `shearbox verify` both run it).
+add_library(dem_verification
+  catalogue/catalogue.cpp
+  catalogue/contact_cases.cpp
+  catalogue/integrator_cases.cpp
+  catalogue/system_cases.cpp
+  catalogue/bond_cases.cpp
+)
+target_include_directories(dem_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dem_verification PUBLIC dem_model)
+
+add_executable(verification_tests
+  tests/main.cpp
+  tests/test_catalogue.cpp
+  tests/test_units.cpp
+)
+target_link_libraries(verification_tests PRIVATE dem_verification Catch2::Catch2)
+
+include(Catch)
+catch_discover_tests(verification_tests PROPERTIES LABELS verification)
