@@ -11,3 +11,11 @@ add_library(dem_model
 )
 target_include_directories(dem_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dem_model PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+
+# Files and formats (TOML, JSON): kept apart from the physics.
+add_library(dem_io
+  io/toml_config.cpp
+  io/impact_config.cpp
+)
+target_include_directories(dem_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dem_io PUBLIC dem_model tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

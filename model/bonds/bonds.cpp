@@ -1,5 +1,7 @@
 #include "bonds/bonds.hpp"
 
+#include "core/parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -90,7 +92,7 @@ void update_bonds(BondStore& b, const Particles& p, double dt, double time, Bond
   out.t_j.assign(nb, Vec3::Zero());
   std::vector<std::uint8_t> broke(nb, 0);
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel_worthwhile(nb))
   for (std::size_t k = 0; k < nb; ++k) {
     if (!b.intact[k]) continue;
     const std::uint32_t i = b.pair[k].i, j = b.pair[k].j;

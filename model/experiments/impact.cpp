@@ -130,29 +130,31 @@ ImpactResult run_impact(const ImpactSetup& s) {
   sys.initialise();
   const double gap = std::max(0.0, -overlap());
   const std::uint64_t max_steps = static_cast<std::uint64_t>((gap / vn0 + 50.0 * r.hertz_duration_s) / r.dt) + 1000;
+  // Contact start and end are located by linear interpolation of the overlap between steps.
   bool started = false;
-  std::uint64_t first = 0, last = 0;
+  double t_start = 0.0, t_end = 0.0, d_prev = overlap(), t_prev = sys.time;
   for (std::uint64_t k = 0; k < max_steps; ++k) {
     sys.step();
     const double d = overlap();
     if (d > 0.0) {
       if (!started) {
         started = true;
-        first = sys.steps;
+        t_start = t_prev + (sys.time - t_prev) * (-d_prev) / (d - d_prev);
       }
-      last = sys.steps;
       r.max_overlap_m = std::max(r.max_overlap_m, d);
       const Vec3 f1 = s.wall ? sys.wall_force_on(0, 0) : sys.pair_force(0);
       r.max_normal_force_N = std::max(r.max_normal_force_N, -f1.dot(n0));
     } else if (started) {
+      t_end = t_prev + (sys.time - t_prev) * d_prev / (d_prev - d);
       r.separated = true;
       break;
     }
+    d_prev = d;
+    t_prev = sys.time;
   }
   if (!r.separated) throw std::runtime_error("impact: the bodies did not separate within the step limit");
-  // Contact from the first step with overlap to the first without: (last - first + 1) steps.
-  r.contact_duration_s = static_cast<double>(last - first + 1) * r.dt;
-  r.steps_per_contact = static_cast<double>(last - first + 1);
+  r.contact_duration_s = t_end - t_start;
+  r.steps_per_contact = r.contact_duration_s / r.dt;
 
   const Vec3 v_after = rel_velocity();
   r.rebound_velocity = v_after;

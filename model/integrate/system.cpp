@@ -1,5 +1,7 @@
 #include "integrate/system.hpp"
 
+#include "core/parallel.hpp"
+
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
@@ -63,7 +65,7 @@ void System::sphere_contacts(const Law& law) {
   const std::size_t np = pairs.size();
   const double dt = settings.dt;
   const Particles& p = particles;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel_worthwhile(np))
   for (std::size_t k = 0; k < np; ++k) {
     const std::uint32_t i = pairs[k].i, j = pairs[k].j;
     const double reach = p.radius[i] + p.radius[j];
@@ -89,7 +91,7 @@ void System::wall_contacts(const Law& law) {
   const std::size_t nw = walls.size();
   const double dt = settings.dt;
   Particles& p = particles;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel_worthwhile(p.size()))
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (std::size_t w = 0; w < nw; ++w) {
       const std::size_t slot = i * nw + w;
@@ -126,7 +128,7 @@ void System::evaluate_forces() {
   refresh_neighbours();
 
   const double c = settings.viscous_damping;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel_worthwhile(n))
   for (std::size_t i = 0; i < n; ++i) {
     p.f[i] = p.mass[i] * settings.gravity + p.f_ext[i];
     p.t[i] = p.t_ext[i];
@@ -151,7 +153,7 @@ void System::evaluate_forces() {
   const Incidence& inc = neighbours_.incidence();
   const Incidence& binc = bonds.incidence;
   const bool have_bonds = bonds.size() > 0;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel_worthwhile(n))
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (std::uint32_t e = inc.start[i]; e < inc.start[i + 1]; ++e) {
@@ -191,7 +193,7 @@ void System::step() {
   Particles& p = particles;
   const double dt = settings.dt, h = 0.5 * dt;
   const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel_worthwhile(n))
   for (std::size_t i = 0; i < n; ++i) {
     if (p.motion[i] == Motion::free) {
       p.v[i] += h * p.inv_mass[i] * p.f[i];
@@ -203,7 +205,7 @@ void System::step() {
   time += dt;
   ++steps;
   evaluate_forces();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel_worthwhile(n))
   for (std::size_t i = 0; i < n; ++i) {
     if (p.motion[i] != Motion::free) continue;
     p.v[i] += h * p.inv_mass[i] * p.f[i];

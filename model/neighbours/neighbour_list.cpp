@@ -1,5 +1,7 @@
 #include "neighbours/neighbour_list.hpp"
 
+#include "core/parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -46,7 +48,7 @@ std::vector<Pair> find_pairs(const std::vector<Vec3>& x, const std::vector<doubl
 
   // For each i, gather partners j > i from the 27 surrounding cells, then sort them.
   std::vector<std::vector<std::uint32_t>> partners(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel_worthwhile(n))
   for (std::size_t i = 0; i < n; ++i) {
     const long c = cell_of[i];
     const long cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);

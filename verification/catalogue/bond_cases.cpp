@@ -142,17 +142,22 @@ std::vector<CaseResult> cantilever(const AnyLaw&) {
     // Exact small-deformation solution of the discrete chain (SPEC §5).
     const double w_exact = P * L * L * n * (4.0 * n * n - 1.0) / (12.0 * kB) + n * P / kS;
     const double th_exact = P * L * n * n / (2.0 * kB);
-    // Damping near critical for the lowest mode: omega_1 ~ sqrt(k_tip / m_eff), m_eff ~ n m / 4.
+    // Viscous damping about critical for an estimate of the lowest mode that errs low (all free mass
+    // on the tip spring), then steps until the tip stops moving (relative change < 1e-8 per 1000 steps).
     const double mass = s.particles.mass[1];
-    const double omega1 = std::sqrt((P / w_exact) / (0.25 * n * mass));
+    const double omega1 = std::sqrt((P / w_exact) / (n * mass));
     s.settings.viscous_damping = 2.0 * omega1;
-    s.settings.dt = 2e-6;
+    s.settings.dt = 5e-6;
     s.initialise();
-    const auto steps = static_cast<std::uint64_t>(160.0 / omega1 / s.settings.dt);
-    double theta = 0.0;
-    for (std::uint64_t k = 0; k < steps; ++k) {
-      s.step();
-      theta += s.particles.w[n].z() * s.settings.dt;
+    double theta = 0.0, previous = 0.0;
+    for (int chunk = 0; chunk < 2000; ++chunk) {
+      for (int k = 0; k < 1000; ++k) {
+        s.step();
+        theta += s.particles.w[n].z() * s.settings.dt;
+      }
+      const double w = s.particles.x[n].y();
+      if (chunk > 2 && std::abs(w - previous) < 1e-8 * std::abs(w)) break;
+      previous = w;
     }
     const std::string name = "cantilever/n=" + std::to_string(n);
     out.push_back(check_rel(name + "/tip_deflection", "w_tip [m]", w_exact, s.particles.x[n].y(), 5e-3));
@@ -348,14 +353,15 @@ std::vector<CaseResult> paper_bond(const AnyLaw&) {
 }  // namespace
 
 std::vector<Group> bond_groups() {
+  // The bond law does not depend on the contact law (contacts are off in these cases): law_independent.
   return {
-      {"bond_stiffness", "two bonded spheres: axial, shear, twist, bending stiffness (SPEC §5)", bond_stiffness},
+      {"bond_stiffness", "two bonded spheres: axial, shear, twist, bending stiffness (SPEC §5)", bond_stiffness, true},
       {"bond_strength", "two bonded spheres: each failure mode at its analytic load; none in compression",
-       bond_strength},
-      {"cantilever", "bonded-chain cantilever against the exact discrete beam, n = 1 ... 20", cantilever},
-      {"objectivity", "bonds under rigid-body motion, loaded pair turned, order swapped", objectivity},
-      {"bond_energy", "undamped bonded pair conserves kinetic + bond energy", bond_energy},
-      {"paper_bond", "the paper's bond breaks at tau_c / S_t (Eq. 11)", paper_bond},
+       bond_strength, true},
+      {"cantilever", "bonded-chain cantilever against the exact discrete beam, n = 1 ... 20", cantilever, true},
+      {"objectivity", "bonds under rigid-body motion, loaded pair turned, order swapped", objectivity, true},
+      {"bond_energy", "undamped bonded pair conserves kinetic + bond energy", bond_energy, true},
+      {"paper_bond", "the paper's bond breaks at tau_c / S_t (Eq. 11)", paper_bond, true},
   };
 }
 

@@ -37,6 +37,7 @@ CaseResult at_least(std::string name, std::string quantity, double minimum, doub
 struct Group {
   std::string name, description;
   std::function<std::vector<CaseResult>(const AnyLaw&)> run;
+  bool law_independent = false;  // its result cannot depend on the contact law (bond-only cases)
 };
 
 // Groups in the order they are reported.

@@ -21,6 +21,13 @@ void run_group(const std::string& name, const AnyLaw& law) {
     run_group(group_name, AnyLaw{TestType{}});                                          \
   }
 
+// Groups that cannot depend on the contact law run once, with the reference law.
+#define LAW_INDEPENDENT_TEST(group_name)                                                      \
+  TEST_CASE("catalogue: " group_name, "[verification][" group_name "]") {                     \
+    REQUIRE(group(group_name).law_independent);                                                \
+    run_group(group_name, *make_law(reference_law_name));                                      \
+  }
+
 CATALOGUE_TEST("hertz_static")
 CATALOGUE_TEST("chung_ooi_1")
 CATALOGUE_TEST("chung_ooi_2")
@@ -39,12 +46,12 @@ CATALOGUE_TEST("momentum")
 CATALOGUE_TEST("symmetry")
 CATALOGUE_TEST("frame_independence")
 CATALOGUE_TEST("wall_limit")
-CATALOGUE_TEST("bond_stiffness")
-CATALOGUE_TEST("bond_strength")
-CATALOGUE_TEST("cantilever")
-CATALOGUE_TEST("objectivity")
-CATALOGUE_TEST("bond_energy")
-CATALOGUE_TEST("paper_bond")
+LAW_INDEPENDENT_TEST("bond_stiffness")
+LAW_INDEPENDENT_TEST("bond_strength")
+LAW_INDEPENDENT_TEST("cantilever")
+LAW_INDEPENDENT_TEST("objectivity")
+LAW_INDEPENDENT_TEST("bond_energy")
+LAW_INDEPENDENT_TEST("paper_bond")
 
 TEST_CASE("every catalogue group has a test above", "[verification]") {
   const std::vector<std::string> listed = {

@@ -1,0 +1,12 @@
+#pragma once
+// The subcommands of `shearbox`. Each registers its options on the CLI11 app and returns the
+// function that runs it (exit status).
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace shearbox {
+using Runner = std::function<int()>;
+Runner add_verify(CLI::App& app);
+Runner add_impact(CLI::App& app);
+}  // namespace shearbox
