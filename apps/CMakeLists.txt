@@ -2,3 +2,34 @@ add_executable(shearbox shearbox.cpp commands/verify.cpp commands/impact.cpp)
 target_include_directories(shearbox PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shearbox PRIVATE dem_verification dem_io CLI11::CLI11)
 set_target_properties(shearbox PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Command-line contract checks (label verification).
+add_test(NAME cli.verify_json
+  COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/verify_json.cmake)
+add_test(NAME cli.impact_defaults COMMAND shearbox impact)
+set_tests_properties(cli.impact_defaults PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"contact_duration_s\".*\"max_normal_force_N\".*\"rebound_angle_deg\".*\"restitution_normal\".*\"restitution_tangential\".*\"steps_per_contact\"")
+add_test(NAME cli.impact_config_file COMMAND shearbox impact --config ${CMAKE_CURRENT_SOURCE_DIR}/tests/impact_wall.toml)
+set_tests_properties(cli.impact_config_file PROPERTIES PASS_REGULAR_EXPRESSION "\"target\": \"wall\"")
+foreach(bad
+    "radius|impact.body1.radius=-0.01|impact.body1.radius"
+    "density|impact.body1.density=0|impact.body1.density"
+    "restitution|impact.contact.restitution=1.5|impact.contact.restitution"
+    "poisson|impact.body1.poisson_ratio=0.5|impact.body1.poisson_ratio"
+    "friction|impact.contact.friction=-0.2|impact.contact.friction"
+    "dt|impact.dt=1e-4|Rayleigh"
+    "unknown_key|impact.body1.colour=1|unknown key"
+    "law|impact.contact.law=nope|allowed: hertz_mindlin")
+  string(REPLACE "|" ";" parts "${bad}")
+  list(GET parts 0 name)
+  list(GET parts 1 set)
+  list(GET parts 2 pattern)
+  # A rejection must exit non-zero and name what is wrong.
+  add_test(NAME cli.impact_message_${name}
+    COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -DSET=${set} -DPATTERN=${pattern}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/expect_rejection.cmake)
+endforeach()
+add_test(NAME cli.unknown_option COMMAND shearbox verify --no-such-option)
+set_tests_properties(cli.unknown_option PROPERTIES WILL_FAIL TRUE)
+get_property(cli_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${cli_tests} PROPERTIES LABELS verification)
