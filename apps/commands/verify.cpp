@@ -15,7 +15,7 @@ namespace {
 struct VerifyOptions {
   std::string law = std::string(dem::reference_law_name);
   std::vector<std::string> groups;
-  bool json = false, list_laws = false, list_groups = false;
+  bool json = false, markdown = false, list_laws = false, list_groups = false;
 };
 
 const char* kind_name(dem::verification::Tolerance k) {
@@ -54,7 +54,9 @@ int run_verify(const VerifyOptions& o) {
   }
   nlohmann::json cases = nlohmann::json::array();
   int failed = 0, total = 0;
-  if (!o.json)
+  if (o.markdown)
+    std::printf("| case | quantity | expected | measured | error | tolerance | pass |\n|---|---|---|---|---|---|---|\n");
+  else if (!o.json)
     std::printf("%-44s %-46s %13s %13s %10s %10s %-8s %s\n", "case", "quantity", "expected", "measured", "error",
                 "tolerance", "kind", "pass");
   for (const Group& g : catalogue()) {
@@ -72,6 +74,12 @@ int run_verify(const VerifyOptions& o) {
                          {"tolerance", r.tolerance},
                          {"tolerance_kind", kind_name(r.kind)},
                          {"pass", r.pass}});
+      } else if (o.markdown) {
+        std::string q;
+        for (char c : r.quantity) q += (c == '|') ? std::string("\\|") : std::string(1, c);
+        std::printf("| %s | %s | %.6g | %.6g | %.3g | %.3g %s | %s |\n", r.name.c_str(), q.c_str(), r.expected,
+                    r.measured, r.error, r.tolerance, r.kind == Tolerance::relative ? "rel" : (r.kind == Tolerance::absolute ? "abs" : "min"),
+                    r.pass ? "yes" : "**NO**");
       } else {
         std::printf("%-44s %-46s %13.6g %13.6g %10.3g %10.3g %-8s %s\n", r.name.c_str(), r.quantity.substr(0, 46).c_str(),
                     r.expected, r.measured, r.error, r.tolerance, kind_name(r.kind), r.pass ? "yes" : "NO");
@@ -95,6 +103,7 @@ Runner add_verify(CLI::App& app) {
   sub->add_option("--law", o->law, "Contact law to verify")->capture_default_str();
   sub->add_option("--group", o->groups, "Only these catalogue groups (repeatable)");
   sub->add_flag("--json", o->json, "Print JSON: {law, cases: [{name, quantity, expected, measured, tolerance, pass}]}");
+  sub->add_flag("--markdown", o->markdown, "Print the table as Markdown (for the README)");
   sub->add_flag("--list-laws", o->list_laws, "List the registered contact laws");
   sub->add_flag("--list-groups", o->list_groups, "List the catalogue groups");
   return [sub, o] { return sub->parsed() ? run_verify(*o) : -1; };

@@ -90,9 +90,8 @@ ImpactSetup read_impact(const toml::table& root) {
     s.friction = 0.4;
   }
   s.body1 = read_body(get_table(*imp, "impact", "body1"), "impact.body1", d1);
-  const toml::table* b2 = get_table(*imp, "impact", "body2");
-  if (s.wall && b2) throw ConfigError("[impact.body2] is given but impact.target = \"wall\": remove one of them");
-  s.body2 = read_body(b2, "impact.body2", d2);
+  // [impact.body2] is read (and its keys checked) either way, but used only when target = "sphere".
+  s.body2 = read_body(get_table(*imp, "impact", "body2"), "impact.body2", d2);
   try {
     validate(s);
   } catch (const std::invalid_argument& e) {
