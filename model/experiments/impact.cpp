@@ -97,7 +97,8 @@ ImpactResult run_impact(const ImpactSetup& s) {
     throw std::invalid_argument("impact: the bodies do not approach each other (normal relative speed " +
                                 std::to_string(vn0) + " m/s must be > 0)");
   }
-  r.dt = s.dt > 0.0 ? s.dt : r.hertz_duration_s / s.steps_per_contact;
+  // Automatic dt: the contact time over steps_per_contact, never above 0.2 T_R (EDEM's advice).
+  r.dt = s.dt > 0.0 ? s.dt : std::min(r.hertz_duration_s / s.steps_per_contact, 0.2 * r.rayleigh_time_s);
   if (r.dt > 0.2 * r.rayleigh_time_s && !s.allow_large_dt) {
     std::ostringstream o;
     o << "impact.dt = " << r.dt << " s is above 0.2 x the Rayleigh time (" << 0.2 * r.rayleigh_time_s

@@ -30,7 +30,7 @@ nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlo
 std::string default_impact_toml() {
   return R"([impact]
 target = "sphere"            # "sphere" (body1 against body2) or "wall" (the plane z = 0, normal +z)
-# dt = 1e-8                  # [s] optional; default: Hertz contact time / steps_per_contact
+# dt = 1e-8                  # [s] optional; default: min(Hertz contact time / steps_per_contact, 0.2 T_R)
 steps_per_contact = 200      # [-] used when dt is not given
 allow_large_dt = false       # permit dt above 0.2 x the Rayleigh time
 
