@@ -15,10 +15,17 @@ namespace dem {
 // Kinematics of one contact, body i against body j (or a wall).
 // n points from i to j; vrel is the velocity of i's contact point relative to j's (spins included),
 // so vn = vrel.n > 0 while the bodies approach.
+// Two velocities, because velocity Verlet evaluates forces between two half kicks:
+//  - vrel from the half-step velocities: the tangential displacement grows by vt dt with it, which is
+//    then exactly the central difference of the contact-point motion;
+//  - vrel_damping from the predicted end-of-step velocities v + dt/2 a(t): the damping forces use it,
+//    so that they are not half a step late (with the half-step velocity the damped impact is first
+//    order in dt; Chung & Ooi test 3 then needs ~250 steps per contact instead of 80 for 2e-3).
 struct ContactState {
   double overlap = 0.0;  // delta_n = R_i + R_j - |x_j - x_i| (> 0 in contact)
   Vec3 n = Vec3::UnitZ();
   Vec3 vrel = Vec3::Zero();
+  Vec3 vrel_damping = Vec3::Zero();
   double Rstar = 0.0;  // effective radius
   double mstar = 0.0;  // effective mass
   double dt = 0.0;

@@ -34,7 +34,7 @@ inline double damping_coefficient(double beta, double stiffness, double mstar) {
 // The elastic part is returned through *elastic (it bounds the friction, see coulomb_cap).
 inline double normal_force(const PairParams& p, const ContactState& s, TensileDamping tensile, double* elastic) {
   const double Sn = normal_stiffness(p.Estar, s.Rstar, s.overlap);
-  const double vn = s.vrel.dot(s.n);
+  const double vn = s.vrel_damping.dot(s.n);
   *elastic = normal_elastic(p.Estar, s.Rstar, s.overlap);
   double fn = *elastic + damping_coefficient(p.beta, Sn, s.mstar) * vn;
   if (tensile == TensileDamping::clip && fn < 0.0) fn = 0.0;
@@ -68,9 +68,10 @@ struct HertzMindlinEDEM {
     out.normal = hertz::normal_force(p, s, tensile, &elastic);
 
     const Vec3 vt = s.vrel - s.n * s.vrel.dot(s.n);
+    const Vec3 vt_damping = s.vrel_damping - s.n * s.vrel_damping.dot(s.n);
     h.tangential = into_tangent_plane(h.tangential, s.n) + vt * s.dt;
     const double St = hertz::tangential_stiffness(p.Gstar, s.Rstar, s.overlap);
-    out.tangential = -St * h.tangential - hertz::damping_coefficient(p.beta, St, s.mstar) * vt;
+    out.tangential = -St * h.tangential - hertz::damping_coefficient(p.beta, St, s.mstar) * vt_damping;
     if (hertz::coulomb_cap(out.tangential, p.mu, elastic))
       h.tangential = -out.tangential / St;  // the spring alone carries the sliding force
     return out;
@@ -93,9 +94,10 @@ struct HertzMindlinIncremental {
     out.normal = hertz::normal_force(p, s, tensile, &elastic);
 
     const Vec3 vt = s.vrel - s.n * s.vrel.dot(s.n);
+    const Vec3 vt_damping = s.vrel_damping - s.n * s.vrel_damping.dot(s.n);
     const double St = hertz::tangential_stiffness(p.Gstar, s.Rstar, s.overlap);
     h.tangential = into_tangent_plane(h.tangential, s.n) - St * vt * s.dt;  // stored spring force
-    out.tangential = h.tangential - hertz::damping_coefficient(p.beta, St, s.mstar) * vt;
+    out.tangential = h.tangential - hertz::damping_coefficient(p.beta, St, s.mstar) * vt_damping;
     if (hertz::coulomb_cap(out.tangential, p.mu, elastic)) h.tangential = out.tangential;
     return out;
   }

@@ -8,7 +8,8 @@
 
 namespace dem {
 
-ContactState pair_state(const Particles& p, std::size_t i, std::size_t j, double dt) {
+ContactState pair_state(const Particles& p, const std::vector<Vec3>& vp, const std::vector<Vec3>& wp, std::size_t i,
+                        std::size_t j, double dt) {
   ContactState s;
   const Vec3 d = p.x[j] - p.x[i];
   const double dist = d.norm();
@@ -17,6 +18,7 @@ ContactState pair_state(const Particles& p, std::size_t i, std::size_t j, double
   const double half = 0.5 * s.overlap;
   const double ri = p.radius[i] - half, rj = p.radius[j] - half;
   s.vrel = (p.v[i] + p.w[i].cross(ri * s.n)) - (p.v[j] - p.w[j].cross(rj * s.n));
+  s.vrel_damping = (vp[i] + wp[i].cross(ri * s.n)) - (vp[j] - wp[j].cross(rj * s.n));
   s.Rstar = 1.0 / (1.0 / p.radius[i] + 1.0 / p.radius[j]);
   s.mstar = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
   s.dt = dt;
@@ -75,7 +77,7 @@ void System::sphere_contacts(const Law& law) {
       pair_f_[k] = pair_ti_[k] = pair_tj_[k] = Vec3::Zero();
       continue;
     }
-    const ContactState s = pair_state(p, i, j, dt);
+    const ContactState s = pair_state(p, v_pred_, w_pred_, i, j, dt);
     const ContactForce c =
         law.evaluate(materials.pair(p.material[i], p.material[j]), s, history_[k]);
     const double half = 0.5 * s.overlap;
@@ -108,6 +110,7 @@ void System::wall_contacts(const Law& law) {
       s.overlap = t.overlap;
       s.n = t.n;
       s.vrel = p.v[i] + p.w[i].cross(lever * t.n) - walls[w].velocity;
+      s.vrel_damping = v_pred_[i] + w_pred_[i].cross(lever * t.n) - walls[w].velocity;
       s.Rstar = p.radius[i];
       s.mstar = p.mass[i];
       s.dt = dt;
@@ -127,9 +130,16 @@ void System::evaluate_forces() {
   const std::size_t n = p.size();
   refresh_neighbours();
 
+  // Predicted end-of-step velocities from the loads of the previous evaluation (still in f, t).
+  v_pred_.resize(n);
+  w_pred_.resize(n);
+  const double h = 0.5 * settings.dt;
   const double c = settings.viscous_damping;
 #pragma omp parallel for schedule(static) if (parallel_worthwhile(n))
   for (std::size_t i = 0; i < n; ++i) {
+    const bool free = p.motion[i] == Motion::free;
+    v_pred_[i] = free ? Vec3(p.v[i] + h * p.inv_mass[i] * p.f[i]) : p.v[i];
+    w_pred_[i] = free ? Vec3(p.w[i] + h * p.inv_inertia[i] * p.t[i]) : p.w[i];
     p.f[i] = p.mass[i] * settings.gravity + p.f_ext[i];
     p.t[i] = p.t_ext[i];
     if (c > 0.0) {

@@ -25,8 +25,10 @@ struct Settings {
   bool particle_contacts = true;  // Hertz-Mindlin between particles (tests of bonds alone switch it off)
 };
 
-// Geometry and relative velocity of a sphere-sphere contact (n from i to j, common contact point).
-ContactState pair_state(const Particles& p, std::size_t i, std::size_t j, double dt);
+// Geometry and relative velocities of a sphere-sphere contact (n from i to j, common contact point).
+// vp, wp: the predicted end-of-step velocities and spins, for the damping (see ContactState).
+ContactState pair_state(const Particles& p, const std::vector<Vec3>& vp, const std::vector<Vec3>& wp, std::size_t i,
+                        std::size_t j, double dt);
 
 class System {
  public:
@@ -70,6 +72,7 @@ class System {
   void refresh_neighbours();
 
   NeighbourList neighbours_;
+  std::vector<Vec3> v_pred_, w_pred_;  // v + dt/2 f/m, w + dt/2 t/I with the previous step's loads
   std::vector<ContactHistory> history_;  // parallel to neighbours_.pairs()
   std::vector<Vec3> pair_f_, pair_ti_, pair_tj_;
   std::vector<std::uint8_t> touching_;

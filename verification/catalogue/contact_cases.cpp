@@ -86,12 +86,12 @@ std::vector<CaseResult> hertz_static(const AnyLaw& law) {
       [&](const auto& l) {
         // Static: no relative velocity.
         ContactHistory h;
-        s.vrel = Vec3::Zero();
+        s.vrel = s.vrel_damping = Vec3::Zero();
         const ContactForce f0 = l.evaluate(p, s, h);
         out.push_back(check_rel("hertz_static/normal_force", "Fn [N]", Fn, f0.normal, 1e-12));
         // Sn from the normal damping it sets: Fd = 2 sqrt(5/6) |beta| sqrt(Sn m*) vn.
         ContactHistory h1;
-        s.vrel = s.n * 0.01;
+        s.vrel = s.vrel_damping = s.n * 0.01;
         const ContactForce f1 = l.evaluate(p, s, h1);
         const double c = (f1.normal - f0.normal) / 0.01;
         const double Sn_meas = std::pow(c / (-2.0 * sqrt_5_6 * p.beta), 2) / s.mstar;
@@ -103,7 +103,7 @@ std::vector<CaseResult> hertz_static(const AnyLaw& law) {
         elastic.mu = 1e9;
         ContactHistory h2;
         const Vec3 tdir = Vec3(2, -2, 1) / 3.0;  // unit, normal to n
-        s.vrel = tdir * 0.02;
+        s.vrel = s.vrel_damping = tdir * 0.02;
         const ContactForce f2 = l.evaluate(elastic, s, h2);
         const double St_meas = -f2.tangential.dot(tdir) / (0.02 * s.dt);
         out.push_back(check_rel("hertz_static/tangential_stiffness", "St [N/m]", St, St_meas, 1e-12));
@@ -167,7 +167,7 @@ std::vector<CaseResult> chung_ooi_3(const AnyLaw& law) {
   for (const Mat& m : {al_oxide, cast_iron}) {
     for (double e : {0.2, 0.4, 0.6, 0.8, 1.0}) {
       ImpactSetup s = on_wall(law, m, 0.0025, Vec3(0, 0, -3.9), e, 0.0);
-      s.steps_per_contact = 200;  // of the elastic contact time; the damped contact is shorter
+      s.steps_per_contact = 81;  // of the elastic contact time (the damped contacts last a little longer)
       const ImpactResult r = run_impact(s);
       const std::string name = std::string("chung_ooi_3/") + m.name + "/e=" + std::to_string(e).substr(0, 3);
       out.push_back(check_abs(name, "e_out [-] (tensile damping kept)", e, r.restitution_normal, 2e-3));

@@ -187,8 +187,10 @@ std::vector<CaseResult> frame_independence(const AnyLaw& law) {
 }
 
 std::vector<CaseResult> wall_limit(const AnyLaw& law) {
-  // A sphere pressed obliquely into a plane, and the same sphere against a sphere 1e7 times larger,
+  // A sphere pressed obliquely into a plane, and the same sphere against a sphere 1e6 times larger,
   // 1e20 times stiffer and heavier. Same motion for 200 steps; compare the force and torque on the sphere.
+  // The big sphere's size is a compromise between its curvature (R* = R (1 - 1e-6)) and the round-off
+  // of |x_j - x_i| ~ 1e4 m against a 1e-5 m overlap (eps 1e4 / 1e-5 ~ 2e-7): both well below 1e-5.
   auto run = [&](bool wall) {
     System s;
     s.law = law;
@@ -196,8 +198,8 @@ std::vector<CaseResult> wall_limit(const AnyLaw& law) {
     const int h = s.materials.add({"huge", 7.0e30, 0.3, 2.7e23});
     s.materials.set_interaction(m, m, {0.5, 0.3});
     s.materials.set_interaction(m, h, {0.5, 0.3});
-    const double R = 0.01, big = 1e5;
-    s.particles.add(Vec3(0, 0, R - 1e-6), R, 2700.0, m, Vec3(0.05, 0.02, -0.01), Vec3(1, 2, -3));
+    const double R = 0.01, big = 1e4;
+    s.particles.add(Vec3(0, 0, R - 1e-5), R, 2700.0, m, Vec3(0.05, 0.02, -0.01), Vec3(1, 2, -3));
     if (wall) {
       s.walls.push_back(make_plane("plane", Vec3::Zero(), Vec3::UnitZ(), m));
     } else {
