@@ -14,6 +14,7 @@ add_executable(verification_tests
   tests/test_catalogue.cpp
   tests/test_units.cpp
   tests/test_history_and_impact.cpp
+  tests/test_walls.cpp
 )
 target_link_libraries(verification_tests PRIVATE dem_verification Catch2::Catch2)
 

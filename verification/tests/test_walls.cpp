@@ -1,0 +1,76 @@
+// Wall primitives: closest-point contact geometry against hand-computed cases, and prescribed motion.
+#include <catch2/catch.hpp>
+
+#include "integrate/system.hpp"
+#include "walls/walls.hpp"
+
+using namespace dem;
+
+TEST_CASE("plane: one-sided overlap and normal", "[verification]") {
+  const Wall w = make_plane("floor", Vec3(0, 0, 1), Vec3(0, 0, 2), 0);
+  WallTouch t;
+  REQUIRE(touch(w, Vec3(5, -3, 1.004), 0.005, t));
+  CHECK(t.overlap == Approx(0.001));
+  CHECK(t.n == Vec3(0, 0, -1));
+  CHECK_FALSE(touch(w, Vec3(0, 0, 1.006), 0.005, t));
+}
+
+TEST_CASE("disc: face, rim edge, and beyond the rim", "[verification]") {
+  const Wall w = make_disc("lid", Vec3(0, 0, 0), Vec3(0, 0, 1), 0.03, 0);
+  WallTouch t;
+  // Over the face, from below: overlap R - |z|, normal towards the disc (+z).
+  REQUIRE(touch(w, Vec3(0.01, 0.0, -0.004), 0.005, t));
+  CHECK(t.overlap == Approx(0.001));
+  CHECK(t.n.z() == Approx(1.0));
+  // Beside the rim, in its plane: the edge point (0.03, 0, 0) is the closest.
+  REQUIRE(touch(w, Vec3(0.034, 0.0, 0.0), 0.005, t));
+  CHECK(t.overlap == Approx(0.001));
+  CHECK(t.n.x() == Approx(-1.0));
+  // Diagonally off the rim edge: distance sqrt(0.003^2 + 0.003^2).
+  REQUIRE(touch(w, Vec3(0.033, 0.0, 0.003), 0.005, t));
+  CHECK(t.overlap == Approx(0.005 - std::sqrt(2.0) * 0.003));
+  CHECK_FALSE(touch(w, Vec3(0.036, 0.0, 0.0), 0.005, t));
+}
+
+TEST_CASE("annulus: the hole is open, its inner edge is a wall", "[verification]") {
+  const Wall w = make_annulus("rim", Vec3(0, 0, 0.0127), Vec3(0, 0, 1), 0.032, 0.040, 0);
+  WallTouch t;
+  CHECK_FALSE(touch(w, Vec3(0.0, 0.0, 0.0127), 0.005, t));  // in the hole, far from the edge
+  REQUIRE(touch(w, Vec3(0.029, 0.0, 0.0127), 0.005, t));    // 3 mm inside the inner edge
+  CHECK(t.overlap == Approx(0.002));
+  CHECK(t.n.x() == Approx(1.0));
+  REQUIRE(touch(w, Vec3(0.0, 0.035, 0.0167), 0.005, t));    // above the ring face
+  CHECK(t.overlap == Approx(0.001));
+  CHECK(t.n.z() == Approx(-1.0));
+}
+
+TEST_CASE("inner cylinder: lateral surface and its rims", "[verification]") {
+  const Wall w = make_cylinder("ring", Vec3(0, 0, 0), Vec3(0, 0, 1), 0.032, 0.0127, 0);
+  WallTouch t;
+  REQUIRE(touch(w, Vec3(0.0, 0.028, 0.006), 0.005, t));
+  CHECK(t.overlap == Approx(0.001));
+  CHECK(t.n.y() == Approx(1.0));
+  CHECK_FALSE(touch(w, Vec3(0.0, 0.026, 0.006), 0.005, t));
+  // Above the top rim: the closest point is the rim circle at z = 0.0127.
+  REQUIRE(touch(w, Vec3(0.0, 0.030, 0.0147), 0.005, t));
+  CHECK(t.overlap == Approx(0.005 - std::sqrt(0.002 * 0.002 + 0.002 * 0.002)));
+}
+
+TEST_CASE("a moving wall drags a resting sphere through friction", "[verification]") {
+  System s;
+  const int m = s.materials.add({"a", 1e7, 0.3, 2000.0});
+  s.materials.set_interaction(m, m, {0.5, 0.5});
+  const double R = 0.005, mass = 2000.0 * 4.0 / 3.0 * pi * R * R * R;
+  const double d = std::pow(mass * 9.81 / (4.0 / 3.0 * wall_young(s.materials.material(m)) * std::sqrt(R)), 2.0 / 3.0);
+  s.particles.add(Vec3(0, 0, R - d), R, 2000.0, m);
+  s.walls.push_back(make_plane("belt", Vec3::Zero(), Vec3::UnitZ(), m));
+  s.walls[0].velocity = Vec3(0.1, 0, 0);  // a horizontal belt: moving in its own plane
+  s.settings.gravity = Vec3(0, 0, -9.81);
+  s.settings.dt = 0.1 * rayleigh_time(s.materials.material(m), R);
+  s.initialise();
+  // Sliding phase: the sphere is accelerated by mu g (and spun); it must gain speed along +x.
+  s.run(200);
+  CHECK(s.particles.v[0].x() > 0.0);
+  CHECK(s.walls[0].force.x() < 0.0);  // the reaction on the belt opposes its motion
+  CHECK(s.walls[0].force.x() == Approx(-s.particles.f[0].x()).epsilon(1e-9));
+}
