@@ -3,6 +3,8 @@
 #include "core/parallel.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -34,6 +36,12 @@ void System::initialise() {
   if (settings.skin <= 0.0 && particles.size() > 0)
     settings.skin = 0.2 * *std::min_element(particles.radius.begin(), particles.radius.end());
   neighbours_.skin = settings.skin;
+  if (walls.size() > max_walls)
+    throw std::invalid_argument("a system may have at most " + std::to_string(max_walls) + " walls, not " +
+                                std::to_string(walls.size()));
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    if (walls[w].material < 0 || walls[w].material >= materials.size())
+      throw std::invalid_argument("wall '" + walls[w].name + "' names a material that does not exist");
   const std::size_t nw = walls.size() * particles.size();
   wall_history_.assign(nw, {});
   wall_f_.assign(nw, Vec3::Zero());
@@ -92,18 +100,30 @@ template <class Law>
 void System::wall_contacts(const Law& law) {
   const std::size_t nw = walls.size();
   const double dt = settings.dt;
+  const double merge_cos = std::cos(settings.wall_merge_angle_deg * pi / 180.0);
   Particles& p = particles;
 #pragma omp parallel for schedule(static) if (parallel_worthwhile(p.size()))
   for (std::size_t i = 0; i < p.size(); ++i) {
+    std::array<WallTouch, max_walls> touches;
+    std::array<bool, max_walls> hit{};
+    for (std::size_t w = 0; w < nw; ++w) hit[w] = touch(walls[w], p.x[i], p.radius[i], touches[w]);
+    // One physical contact seen by two primitives (a sphere on the seam of a ring and its rim, or on
+    // the edge shared by two walls) has two nearly parallel normals: keep only the deeper one.
+    if (merge_cos < 1.0)
+      for (std::size_t w = 0; w < nw; ++w)
+        for (std::size_t u = 0; u < nw && hit[w]; ++u)
+          if (u != w && hit[u] && touches[u].n.dot(touches[w].n) > merge_cos &&
+              (touches[u].overlap > touches[w].overlap || (touches[u].overlap == touches[w].overlap && u < w)))
+            hit[w] = false;
     for (std::size_t w = 0; w < nw; ++w) {
       const std::size_t slot = i * nw + w;
-      WallTouch t;
-      if (!touch(walls[w], p.x[i], p.radius[i], t)) {
+      if (!hit[w]) {
         wall_history_[slot] = {};
         wall_touching_[slot] = 0;
         wall_f_[slot] = Vec3::Zero();
         continue;
       }
+      const WallTouch& t = touches[w];
       // The wall is the limit of a huge, rigid, heavy sphere: R* = R, m* = m, same lever arm R - overlap/2.
       const double lever = p.radius[i] - 0.5 * t.overlap;
       ContactState s;

@@ -23,7 +23,12 @@ struct Settings {
   double skin = 0.0;              // Verlet skin [m]; 0 = 0.2 x the smallest radius
   double viscous_damping = 0.0;   // background damping rate c [1/s]: F -= c m v, T -= c I w (off by default)
   bool particle_contacts = true;  // Hertz-Mindlin between particles (tests of bonds alone switch it off)
+  // Two wall contacts of one sphere whose normals are closer than this angle are one physical contact
+  // seen by two primitives (a seam or shared edge); only the deeper is kept. 0 disables the merge.
+  double wall_merge_angle_deg = 30.0;
 };
+
+inline constexpr std::size_t max_walls = 32;
 
 // Geometry and relative velocities of a sphere-sphere contact (n from i to j, common contact point).
 // vp, wp: the predicted end-of-step velocities and spins, for the damping (see ContactState).

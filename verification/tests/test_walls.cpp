@@ -74,3 +74,30 @@ TEST_CASE("a moving wall drags a resting sphere through friction", "[verificatio
   CHECK(s.walls[0].force.x() < 0.0);  // the reaction on the belt opposes its motion
   CHECK(s.walls[0].force.x() == Approx(-s.particles.f[0].x()).epsilon(1e-9));
 }
+
+TEST_CASE("a sphere on the seam of two stacked rings is one contact, not two", "[verification]") {
+  // Lower ring z in [0, 12.7 mm], upper ring above it, flush: a sphere pressed against the wall at the
+  // seam must feel the force of one flat wall. Compare with a single tall ring.
+  auto radial_force = [](bool split, double merge_deg) {
+    System s;
+    const int m = s.materials.add({"a", 1e7, 0.3, 2000.0});
+    s.materials.set_interaction(m, m, {0.5, 0.5});
+    if (split) {
+      s.walls.push_back(make_cylinder("lower", Vec3::Zero(), Vec3::UnitZ(), 0.032, 0.0127, m));
+      s.walls.push_back(make_cylinder("upper", Vec3(0, 0, 0.0127), Vec3::UnitZ(), 0.032, 0.0127, m));
+      s.walls.push_back(make_annulus("rim", Vec3(0, 0, 0.0127), Vec3::UnitZ(), 0.032, 0.045, m));
+    } else {
+      s.walls.push_back(make_cylinder("ring", Vec3::Zero(), Vec3::UnitZ(), 0.032, 0.0254, m));
+    }
+    s.particles.add(Vec3(0.032 - 0.003 + 1e-5, 0, 0.0127 + 2e-4), 0.003, 2000.0, m);
+    s.particles.motion[0] = Motion::fixed;
+    s.settings.dt = 1e-6;
+    s.settings.wall_merge_angle_deg = merge_deg;
+    s.initialise();
+    return s.particles.f[0];
+  };
+  const Vec3 one = radial_force(false, 30.0), seam = radial_force(true, 30.0), doubled = radial_force(true, 0.0);
+  CHECK(seam.x() == Approx(one.x()).epsilon(1e-12));
+  CHECK(seam.z() == Approx(one.z()).margin(1e-12));
+  CHECK(doubled.norm() > 1.2 * one.norm());  // without the merge the rim edges add a second, tilted contact
+}
