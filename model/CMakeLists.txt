@@ -8,14 +8,17 @@ add_library(dem_model
   bonds/bonds.cpp
   integrate/system.cpp
   experiments/impact.cpp
+  experiments/shear_box.cpp
+  analysis/mohr_coulomb.cpp
 )
 target_include_directories(dem_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dem_model PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_link_libraries(dem_model PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX GSL::gsl)
 
 # Files and formats (TOML, JSON): kept apart from the physics.
 add_library(dem_io
   io/toml_config.cpp
   io/impact_config.cpp
+  io/shear_config.cpp
 )
 target_include_directories(dem_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dem_io PUBLIC dem_model tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

@@ -9,4 +9,8 @@ namespace shearbox {
 using Runner = std::function<int()>;
 Runner add_verify(CLI::App& app);
 Runner add_impact(CLI::App& app);
+// as_default: set when no subcommand was given (plain `shearbox` runs the series).
+Runner add_series(CLI::App& app, bool* as_default);
+Runner add_config(CLI::App& app);
+Runner add_check(CLI::App& app);
 }  // namespace shearbox

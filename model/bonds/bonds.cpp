@@ -90,7 +90,8 @@ void update_bonds(BondStore& b, const Particles& p, double dt, double time, Bond
   out.f_i.assign(nb, Vec3::Zero());
   out.t_i.assign(nb, Vec3::Zero());
   out.t_j.assign(nb, Vec3::Zero());
-  std::vector<std::uint8_t> broke(nb, 0);
+  out.broke.assign(nb, 0);
+  auto& broke = out.broke;
 
 #pragma omp parallel for schedule(static) if (parallel_worthwhile(nb))
   for (std::size_t k = 0; k < nb; ++k) {

@@ -70,6 +70,7 @@ void add_bond(BondStore& bonds, const Particles& p, std::size_t a, std::size_t b
 // Output of one bond update, per bond: force on i and torques on i and j.
 struct BondOutput {
   std::vector<Vec3> f_i, t_i, t_j;
+  std::vector<std::uint8_t> broke;  // scratch: bonds that broke in this update
 };
 
 // Advances every intact bond by dt with the current positions, velocities and spins (velocities at the

@@ -1,0 +1,421 @@
+// `shearbox series` (and plain `shearbox`): the paper's direct shear series, its outputs and the
+// comparison with Tables 2 and 3. `shearbox config --dump` and `shearbox check CONFIG` live here too.
+#include <omp.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/mohr_coulomb.hpp"
+#include "commands/commands.hpp"
+#include "experiments/shear_box.hpp"
+#include "io/shear_config.hpp"
+#include "io/toml_config.hpp"
+#include "paper_reference.hpp"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace shearbox {
+
+namespace {
+
+dem::io::SeriesConfig load_config(const std::string& file, const std::vector<std::string>& sets) {
+  toml::table t = file.empty() ? dem::io::parse_toml(dem::io::default_shear_toml(), true) : dem::io::parse_toml(file);
+  dem::io::apply_overrides(t, sets);
+  return dem::io::read_series(t);
+}
+
+std::string load_name(double load) {
+  std::ostringstream o;
+  o << load;
+  return o.str();
+}
+
+std::string timeseries_csv(const dem::ShearResult& r) {
+  std::ostringstream o;
+  o.precision(10);
+  o << "time_s,shear_displacement_m,shear_force_N,normal_force_N,dilation_m,intact_bonds,disk_height_m,"
+       "fixed_part_force_N,force_ring_N,force_rim_N,force_disk_N,bond_shear_N,contacts,wall_contacts,"
+       "kinetic_energy_J,escaped\n";
+  for (const auto& q : r.records)
+    o << q.time_s << ',' << q.shear_displacement_m << ',' << q.shear_force_N << ',' << q.normal_force_N << ','
+      << q.dilation_m << ',' << q.intact_bonds << ',' << q.disk_height_m << ',' << q.fixed_part_force_N << ','
+      << q.force_ring_N << ',' << q.force_rim_N << ',' << q.force_disk_N << ',' << q.bond_shear_N << ',' << q.contacts
+      << ',' << q.wall_contacts << ',' << q.kinetic_energy_J << ',' << q.escaped << '\n';
+  return o.str();
+}
+
+std::string breaks_csv(const dem::ShearResult& r) {
+  std::ostringstream o;
+  o.precision(10);
+  o << "time_s,i,j,criterion,sigma_Pa,tau_Pa,x_m,y_m,z_m\n";
+  for (const auto& b : r.breaks)
+    o << b.time << ',' << b.i << ',' << b.j << ',' << dem::failure_name(b.mode) << ',' << b.sigma << ',' << b.tau << ','
+      << b.position.x() << ',' << b.position.y() << ',' << b.position.z() << '\n';
+  return o.str();
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x / v.size();
+  return s;
+}
+double sdev(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  const double m = mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / (v.size() - 1));
+}
+json finite(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+void plot(const fs::path& dir, const std::vector<double>& loads, const dem::analysis::MohrCoulomb& mc) {
+  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
+    std::cerr << "shearbox: gnuplot not found; no PNG plots written\n";
+    return;
+  }
+  std::ostringstream g;
+  g << "set terminal pngcairo size 900,600\nset datafile separator ','\nset key top left\nset grid\n";
+  g << "set output '" << (dir / "shear_force.png").string() << "'\nset xlabel 'shear displacement [mm]'\n"
+    << "set ylabel 'shear force [N]'\nset title 'Shear force against displacement (cf. the paper, Fig. 4)'\nplot ";
+  for (std::size_t k = 0; k < loads.size(); ++k)
+    g << (k ? ", " : "") << "'" << (dir / load_name(loads[k]) / "timeseries.csv").string()
+      << "' skip 1 using ($2*1000):3 with lines lw 2 title '" << load_name(loads[k]) << " N'";
+  g << "\nset output '" << (dir / "dilation.png").string() << "'\nset ylabel 'dilation of the disk [mm]'\n"
+    << "set title 'Dilation (disk height change) against displacement'\nplot ";
+  for (std::size_t k = 0; k < loads.size(); ++k)
+    g << (k ? ", " : "") << "'" << (dir / load_name(loads[k]) / "timeseries.csv").string()
+      << "' skip 1 using ($2*1000):($5*1000) with lines lw 2 title '" << load_name(loads[k]) << " N'";
+  g << "\nset output '" << (dir / "mohr_coulomb.png").string() << "'\nset xlabel 'normal load [N]'\n"
+    << "set ylabel 'peak shear force [N]'\nset title 'Mohr-Coulomb lines (cf. the paper, Fig. 5)'\nset xrange [0:700]\n"
+    << "set yrange [0:*]\n$paper << EOD\n";
+  for (std::size_t k = 0; k < 3; ++k)
+    g << paper::loads_N[k] << "," << paper::simulated_peak_N[k] << "," << paper::measured_peak_N[k] << "\n";
+  g << "EOD\n";
+  g << "plot " << mc.intercept_N << " + " << mc.slope << "*x lw 2 title 'ours', "
+    << "108.03 + 0.30683*x lw 2 dt 2 title 'paper model (OLS of Table 2)', "
+    << "103.42 + 0.32878*x lw 2 dt 3 title 'measurement (OLS of Table 2)', "
+    << "$paper using 1:2 with points pt 7 title 'paper model peaks', $paper using 1:3 with points pt 5 title 'measured peaks', "
+    << "'" << (dir / "peaks.csv").string() << "' skip 1 using 1:2 with points pt 9 ps 1.5 title 'our peaks'\n";
+  const fs::path script = dir / "plots.gp";
+  dem::io::write_atomic(script.string(), g.str());
+  if (std::system(("gnuplot '" + script.string() + "' 2> /dev/null").c_str()) != 0)
+    std::cerr << "shearbox: gnuplot failed; see " << script << "\n";
+}
+
+struct SeriesOptions {
+  std::string out, config;
+  std::vector<std::string> sets;
+  int seeds = 0;
+  bool quiet = false;
+};
+
+int run_series(const SeriesOptions& o) {
+  using clock = std::chrono::steady_clock;
+  const auto t_start = clock::now();
+  dem::io::SeriesConfig cfg;
+  try {
+    cfg = load_config(o.config, o.sets);
+    if (o.seeds > 0) {
+      if (o.seeds > 100) throw dem::io::ConfigError("--seeds " + std::to_string(o.seeds) + " is not allowed: 1 ... 100");
+      cfg.seeds = o.seeds;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "shearbox series: " << e.what() << "\n";
+    return 2;
+  }
+  fs::path dir = o.out;
+  if (dir.empty()) {
+    char stamp[32];
+    const std::time_t now = std::time(nullptr);
+    std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+    dir = fs::path("runs") / stamp;
+  }
+  fs::create_directories(dir);
+  dem::io::write_atomic((dir / "config.toml").string(), dem::io::to_toml(cfg));
+  std::cout << "shearbox: direct shear series, loads";
+  for (double L : cfg.normal_loads) std::cout << " " << L;
+  std::cout << " N, " << cfg.seeds << " packing(s), output in " << dir.string() << "\n";
+
+  const int nseed = cfg.seeds, nload = static_cast<int>(cfg.normal_loads.size());
+  const int workers = std::max(1, cfg.threads);
+  std::mutex print;
+  auto last_print = std::make_shared<std::vector<clock::time_point>>(nseed * nload, clock::now());
+
+  // Phase 1: one settled sample per seed (in parallel over seeds).
+  std::vector<dem::Sample> samples(nseed);
+  std::vector<std::string> errors;
+  auto pool = [&](int jobs, const std::function<void(int)>& job) {
+    std::atomic<int> next{0};
+    std::vector<std::thread> th;
+    for (int w = 0; w < std::min(workers, jobs); ++w)
+      th.emplace_back([&] {
+        if (workers > 1) omp_set_num_threads(1);
+        for (int k = next++; k < jobs; k = next++) {
+          try {
+            job(k);
+          } catch (const std::exception& e) {
+            std::lock_guard<std::mutex> l(print);
+            errors.push_back(e.what());
+          }
+        }
+      });
+    for (auto& t : th) t.join();
+  };
+  pool(nseed, [&](int s) {
+    dem::ShearBoxConfig c = cfg.box;
+    c.seed = cfg.box.seed + static_cast<unsigned>(s);
+    samples[s] = dem::prepare_sample(c);
+    std::lock_guard<std::mutex> l(print);
+    const auto& r = samples[s].report;
+    std::printf("  sample seed %u: %zu spheres, bed %.2f mm, porosity %.3f, settled %s after %.2f s gravity + %.2f s "
+                "damped (max speed %.1e m/s), %zu bonds\n",
+                c.seed, r.particles, r.bed_height_m * 1e3, r.porosity, r.settled ? "yes" : "NO", r.settle_time_s,
+                r.damped_time_s, r.final_max_speed, r.bonds_formed);
+    std::fflush(stdout);
+  });
+  if (!errors.empty()) {
+    std::cerr << "shearbox series: " << errors.front() << "\n";
+    return 1;
+  }
+
+  // Phase 2: every (seed, load) test; each writes its own folder as soon as it finishes.
+  std::vector<dem::ShearResult> results(nseed * nload);
+  pool(nseed * nload, [&](int job) {
+    const int s = job / nload, l = job % nload;
+    dem::ShearBoxConfig c = cfg.box;
+    c.seed = cfg.box.seed + static_cast<unsigned>(s);
+    const double load = cfg.normal_loads[l];
+    auto progress = [&, job, load, s](const dem::Progress& p) {
+      if (o.quiet) return;
+      std::lock_guard<std::mutex> lk(print);
+      const auto now = clock::now();
+      if (std::chrono::duration<double>(now - (*last_print)[job]).count() < 10.0) return;
+      (*last_print)[job] = now;
+      std::printf("  [%g N, seed %d] %s %3.0f%%  %.0f steps/s  shear %.1f N  normal %.1f N\n", load, s, p.phase,
+                  100.0 * p.fraction, p.steps_per_s, p.shear_force_N, p.normal_force_N);
+      std::fflush(stdout);
+    };
+    results[job] = dem::run_shear_test(samples[s], c, load, progress);
+    fs::path folder = dir / load_name(load);
+    if (s > 0) folder /= "seed_" + std::to_string(c.seed);
+    fs::create_directories(folder);
+    dem::io::write_atomic((folder / "timeseries.csv").string(), timeseries_csv(results[job]));
+    dem::io::write_atomic((folder / "breaks.csv").string(), breaks_csv(results[job]));
+  });
+  if (!errors.empty()) {
+    std::cerr << "shearbox series: " << errors.front() << "\n";
+    return 1;
+  }
+
+  // Analysis: peaks per load (primary: the moving-average peak), Mohr-Coulomb per seed and on the means.
+  const double area = dem::io::shear_area(cfg);
+  json loads = json::array();
+  std::vector<double> peak_mean(nload);
+  std::vector<std::vector<double>> peaks(nload);
+  std::vector<double> cs, phis;
+  for (int s = 0; s < nseed; ++s) {
+    std::vector<double> p_s;
+    for (int l = 0; l < nload; ++l) {
+      const auto& rec = results[s * nload + l].records;
+      std::vector<double> x, y;
+      for (const auto& q : rec) {
+        x.push_back(q.shear_displacement_m);
+        y.push_back(q.shear_force_N);
+      }
+      const auto pk = dem::analysis::find_peak(x, y, static_cast<std::size_t>(cfg.peak_window));
+      peaks[l].push_back(pk.smoothed);
+      p_s.push_back(pk.smoothed);
+    }
+    if (nload >= 2) {
+      const auto mc = dem::analysis::fit_mohr_coulomb(cfg.normal_loads, p_s, area);
+      cs.push_back(mc.cohesion_Pa);
+      phis.push_back(mc.friction_angle_deg);
+    }
+  }
+  std::ostringstream peaks_csv;
+  peaks_csv << "normal_load_N,peak_shear_force_N,peak_sd_N\n";
+  for (int l = 0; l < nload; ++l) {
+    peak_mean[l] = mean(peaks[l]);
+    const auto& r0 = results[l];
+    std::vector<double> x, y;
+    for (const auto& q : r0.records) {
+      x.push_back(q.shear_displacement_m);
+      y.push_back(q.shear_force_N);
+    }
+    const auto pk = dem::analysis::find_peak(x, y, static_cast<std::size_t>(cfg.peak_window));
+    const bool peaked = pk.smoothed_at < 0.9 * cfg.box.shear_distance;
+    std::size_t at = 0;
+    for (std::size_t k = 0; k < x.size(); ++k)
+      if (x[k] <= pk.smoothed_at) at = k;
+    const auto& q = r0.records[at];
+    std::vector<double> nf;
+    for (int s = 0; s < nseed; ++s) nf.push_back(results[s * nload + l].mean_normal_force_N);
+    loads.push_back({{"normal_load_N", cfg.normal_loads[l]},
+                     {"peak_shear_force_N", peak_mean[l]},
+                     {"peak_shear_force_sd_N", sdev(peaks[l])},
+                     {"peak_per_seed_N", peaks[l]},
+                     {"peak_raw_N", pk.raw},
+                     {"peak_at_m", pk.smoothed_at},
+                     {"peaked_before_end", peaked},
+                     {"mean_normal_force_N", mean(nf)},
+                     {"bed_height_loaded_m", r0.bed_height_loaded_m},
+                     {"bonds_at_shear_start", r0.bonds_at_shear_start},
+                     {"bonds_crossing_shear_plane", r0.bonds_crossing_plane},
+                     {"bonds_broken_in_shear", r0.breaks.size()},
+                     {"max_escaped_particles", r0.max_escaped},
+                     {"at_peak", {{"force_ring_N", q.force_ring_N}, {"force_rim_N", q.force_rim_N},
+                                  {"force_disk_N", q.force_disk_N}, {"bond_shear_N", q.bond_shear_N},
+                                  {"dilation_m", q.dilation_m}}}});
+    peaks_csv << cfg.normal_loads[l] << ',' << peak_mean[l] << ',' << sdev(peaks[l]) << '\n';
+  }
+  dem::io::write_atomic((dir / "peaks.csv").string(), peaks_csv.str());
+  json summary;
+  summary["version"] = "0.1.0";
+  summary["loads"] = loads;
+  summary["peak_definition"] = "maximum of the centred moving average of " + std::to_string(cfg.peak_window) +
+                               " records of the shear force (raw maximum as peak_raw_N)";
+  dem::analysis::MohrCoulomb mc;
+  if (nload >= 2) {
+    mc = dem::analysis::fit_mohr_coulomb(cfg.normal_loads, peak_mean, area);
+    summary["mohr_coulomb"] = {{"cohesion_Pa", mc.cohesion_Pa},
+                               {"friction_angle_deg", mc.friction_angle_deg},
+                               {"r_squared", mc.r_squared},
+                               {"area_m2", mc.area_m2},
+                               {"cohesion_se_Pa", finite(mc.cohesion_se_Pa)},
+                               {"friction_angle_se_deg", finite(mc.friction_angle_se_deg)},
+                               {"intercept_N", mc.intercept_N},
+                               {"slope", mc.slope},
+                               {"cohesion_sd_over_seeds_Pa", sdev(cs)},
+                               {"friction_angle_sd_over_seeds_deg", sdev(phis)}};
+  }
+  json samp = json::array();
+  for (int s = 0; s < nseed; ++s) {
+    const auto& r = samples[s].report;
+    samp.push_back({{"seed", cfg.box.seed + s}, {"particles", r.particles}, {"porosity", r.porosity},
+                    {"bed_height_m", r.bed_height_m}, {"settled", r.settled}, {"settled_by_gravity", r.settled_by_gravity},
+                    {"gravity_settling_s", r.settle_time_s}, {"damped_settling_s", r.damped_time_s},
+                    {"final_max_speed_m_s", r.final_max_speed}, {"bonds_formed", r.bonds_formed}});
+  }
+  summary["samples"] = samp;
+  summary["rayleigh_time_s"] = dem::rayleigh_time(cfg.box.soil, cfg.box.radius_min);
+  summary["dt_over_rayleigh"] = cfg.box.dt / dem::rayleigh_time(cfg.box.soil, cfg.box.radius_min);
+  summary["run_time_s"] = std::chrono::duration<double>(clock::now() - t_start).count();
+  dem::io::write_atomic((dir / "summary.json").string(), summary.dump(2) + "\n");
+
+  // The comparison with the paper's Tables 2 and 3.
+  std::printf("\nTable 2: peak shear force [N] (ours: %d packing(s), mean%s)\n", nseed, nseed > 1 ? " +- sd" : "");
+  std::printf("%8s %12s %12s %16s %12s %12s\n", "N [N]", "paper sim", "measured", "ours", "vs sim", "vs meas");
+  for (int l = 0; l < nload; ++l) {
+    int ref = -1;
+    for (int k = 0; k < 3; ++k)
+      if (paper::loads_N[k] == cfg.normal_loads[l]) ref = k;
+    if (ref < 0) {
+      std::printf("%8g %12s %12s %10.2f+-%-5.2f\n", cfg.normal_loads[l], "-", "-", peak_mean[l], sdev(peaks[l]));
+      continue;
+    }
+    std::printf("%8g %12.2f %12.2f %10.2f+-%-5.2f %11.1f%% %11.1f%%\n", cfg.normal_loads[l], paper::simulated_peak_N[ref],
+                paper::measured_peak_N[ref], peak_mean[l], sdev(peaks[l]),
+                100.0 * (peak_mean[l] / paper::simulated_peak_N[ref] - 1.0),
+                100.0 * (peak_mean[l] / paper::measured_peak_N[ref] - 1.0));
+  }
+  if (nload >= 2) {
+    std::printf("\nTable 3: Mohr-Coulomb (area %.4e m^2, %s box)\n", area, cfg.area == "d60" ? "60 mm" : "64 mm");
+    std::printf("%-22s %12s %12s %12s\n", "", "paper sim", "measured", "ours");
+    std::printf("%-22s %12.4g %12.4g %12.4g   (R^2 %.3f)\n", "cohesion [Pa]", paper::simulated_cohesion_Pa,
+                paper::measured_cohesion_Pa, mc.cohesion_Pa, mc.r_squared);
+    std::printf("%-22s %12.2f %12.2f %12.2f\n", "friction angle [deg]", paper::simulated_phi_deg,
+                paper::measured_phi_deg, mc.friction_angle_deg);
+    std::printf("(the paper's cohesions follow from its Table 2 only with a 60 mm box; see README)\n");
+  }
+  plot(dir, cfg.normal_loads, mc);
+  std::printf("\nwrote %s/summary.json, config.toml, <load>/timeseries.csv, plots; run time %.1f s\n", dir.string().c_str(),
+              summary["run_time_s"].get<double>());
+  return 0;
+}
+
+struct CheckOptions {
+  std::string config;
+  std::vector<std::string> sets;
+};
+
+int run_check(const CheckOptions& o) {
+  try {
+    const auto cfg = load_config(o.config, o.sets);
+    const auto& b = cfg.box;
+    const double a = b.radius_min, c = b.radius_max;
+    const double mean_r3 = b.size_distribution == "uniform_radius" ? (std::pow(c, 4) - std::pow(a, 4)) / (4 * (c - a))
+                                                                    : 0.5 * (a * a * a + c * c * c);
+    const double solid = (1 - b.fill_porosity) * dem::pi * b.box_radius * b.box_radius * 2 * b.ring_height;
+    const double n = solid / (4.0 / 3.0 * dem::pi * mean_r3);
+    const double tr = dem::rayleigh_time(b.soil, a);
+    const double steps_settle = (b.settle_time_max + b.settle_damping_time_max) / b.dt;
+    const double steps_test = (b.load_ramp_time + b.load_hold_time + b.shear_distance / b.shear_speed) / b.dt;
+    // Cost per particle-step measured for this rig on the project's 2-core machine (README, Performance).
+    const double cost = 0.6e-6;
+    std::printf("expected particles          %.0f\n", n);
+    std::printf("Rayleigh time (R_min)       %.4e s\n", tr);
+    std::printf("dt / T_R                    %.3f (EDEM advises <= 0.2)\n", b.dt / tr);
+    std::printf("steps: settling (cap)       %.3g\n", steps_settle);
+    std::printf("steps: load + shear / load  %.3g\n", steps_test);
+    std::printf("loads x seeds               %zu x %d\n", cfg.normal_loads.size(), cfg.seeds);
+    std::printf("memory (estimate)           %.1f MiB\n", (n * 1200.0 + n * 20 * 150.0) / (1 << 20));
+    std::printf("run time (estimate)         %.0f s on %d thread(s) at %.1f us per particle-step\n",
+                n * cost * (steps_settle * cfg.seeds + steps_test * cfg.normal_loads.size() * cfg.seeds) /
+                    std::min<double>(cfg.threads, cfg.normal_loads.size() * cfg.seeds),
+                cfg.threads, cost * 1e6);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "shearbox check: " << e.what() << "\n";
+    return 2;
+  }
+}
+}  // namespace
+
+Runner add_series(CLI::App& app, bool* as_default) {
+  auto o = std::make_shared<SeriesOptions>();
+  CLI::App* sub = app.add_subcommand("series", "Run the direct shear series (the paper's, by default) and compare");
+  sub->add_option("--out", o->out, "Run folder (default: runs/<date-time>)");
+  sub->add_option("--config", o->config, "TOML configuration (see `shearbox config --dump`)");
+  sub->add_option("--set", o->sets, "Override a key, e.g. --set protocol.shear_distance=0.004 (repeatable)");
+  sub->add_option("--seeds", o->seeds, "Packings per load (overrides series.seeds)");
+  sub->add_flag("--quiet", o->quiet, "No progress lines");
+  return [sub, o, as_default] { return (sub->parsed() || *as_default) ? run_series(*o) : -1; };
+}
+
+Runner add_config(CLI::App& app) {
+  auto dump = std::make_shared<bool>(false);
+  CLI::App* sub = app.add_subcommand("config", "Configuration helpers");
+  sub->add_flag("--dump", *dump, "Print the full default configuration (the paper's parameters) as TOML");
+  return [sub, dump] {
+    if (!sub->parsed()) return -1;
+    if (!*dump) {
+      std::cerr << "shearbox config: nothing to do; use --dump\n";
+      return 2;
+    }
+    std::cout << dem::io::default_shear_toml();
+    return 0;
+  };
+}
+
+Runner add_check(CLI::App& app) {
+  auto o = std::make_shared<CheckOptions>();
+  CLI::App* sub = app.add_subcommand("check", "Print derived quantities of a configuration without running it");
+  sub->add_option("config", o->config, "TOML configuration (default: the paper's)");
+  sub->add_option("--set", o->sets, "Override a key (repeatable)");
+  return [sub, o] { return sub->parsed() ? run_check(*o) : -1; };
+}
+
+}  // namespace shearbox

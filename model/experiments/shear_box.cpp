@@ -1,0 +1,302 @@
+#include "experiments/shear_box.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "contact/registry.hpp"
+
+namespace dem {
+
+namespace {
+std::string bad(const std::string& key, double v, const std::string& allowed) {
+  std::ostringstream o;
+  o << "shear_box." << key << " = " << v << " is not allowed: " << allowed;
+  return o.str();
+}
+
+double max_speed(const Particles& p) {
+  double m = 0.0;
+  for (const Vec3& v : p.v) m = std::max(m, v.squaredNorm());
+  return std::sqrt(m);
+}
+
+double bed_top(const Particles& p) {
+  double top = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.x[i].z() + p.radius[i]);
+  return top;
+}
+
+// The loading disk: a wall whose vertical motion is integrated (velocity Verlet, like the particles)
+// under the applied load and the particles' reaction.
+struct Disk {
+  double mass, vz = 0.0;
+  void step(System& s, double load) {
+    Wall& w = s.walls[rig::disk];
+    const double h = 0.5 * s.settings.dt;
+    vz += h * (w.force.z() - load) / mass;
+    w.velocity.z() = vz;
+    s.step();
+    vz += h * (w.force.z() - load) / mass;
+    w.velocity.z() = vz;
+  }
+};
+
+std::size_t escaped_count(const System& s, const ShearBoxConfig& c) {
+  const Particles& p = s.particles;
+  const Vec3 upper = s.walls[rig::upper_ring].origin;
+  const double zdisk = s.walls[rig::disk].origin.z();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3& x = p.x[i];
+    const Vec3 axis = x.z() < c.ring_height ? Vec3::Zero() : Vec3(upper.x(), upper.y(), 0.0);
+    const double rho = std::hypot(x.x() - axis.x(), x.y() - axis.y());
+    if (x.z() < 0.0 || x.z() > zdisk || rho > c.box_radius) ++n;
+  }
+  return n;
+}
+}  // namespace
+
+void validate(const ShearBoxConfig& c) {
+  auto pos = [](const std::string& k, double v) {
+    if (!(v > 0.0)) throw std::invalid_argument(bad(k, v, "must be > 0"));
+  };
+  pos("geometry.box_radius", c.box_radius);
+  pos("geometry.ring_height", c.ring_height);
+  pos("particles.radius_min", c.radius_min);
+  pos("protocol.dt", c.dt);
+  pos("protocol.shear_speed", c.shear_speed);
+  pos("protocol.shear_distance", c.shear_distance);
+  pos("protocol.disk_mass", c.disk_mass);
+  pos("protocol.record_interval", c.record_interval);
+  pos("material.density", c.soil.density);
+  pos("material.young_modulus", c.soil.young_modulus);
+  if (!(c.radius_max >= c.radius_min))
+    throw std::invalid_argument(bad("particles.radius_max", c.radius_max, "must be >= particles.radius_min"));
+  if (!(2.0 * c.radius_max < c.box_radius))
+    throw std::invalid_argument(bad("particles.radius_max", c.radius_max,
+                                    "the largest sphere must fit in the box: 2 radius_max < geometry.box_radius"));
+  if (!(c.soil.poisson_ratio > -1.0 && c.soil.poisson_ratio < 0.5))
+    throw std::invalid_argument(bad("material.poisson_ratio", c.soil.poisson_ratio, "must be in (-1, 0.5)"));
+  if (!(c.restitution > 0.0 && c.restitution <= 1.0))
+    throw std::invalid_argument(bad("contact.restitution", c.restitution, "must be in (0, 1]"));
+  if (!(c.friction_particle >= 0.0))
+    throw std::invalid_argument(bad("contact.friction_particle", c.friction_particle, "must be >= 0"));
+  if (!(c.friction_wall >= 0.0)) throw std::invalid_argument(bad("contact.friction_wall", c.friction_wall, "must be >= 0"));
+  if (!(c.fill_porosity > 0.2 && c.fill_porosity < 0.9))
+    throw std::invalid_argument(bad("particles.fill_porosity", c.fill_porosity, "must be in (0.2, 0.9)"));
+  if (!(c.contact_radius_factor >= 1.0))
+    throw std::invalid_argument(bad("bonds.contact_radius_factor", c.contact_radius_factor, "must be >= 1"));
+  if (!(c.shear_distance < c.rim_width - 2.0 * c.radius_max))
+    throw std::invalid_argument(bad("protocol.shear_distance", c.shear_distance,
+                                    "must be below geometry.rim_width - 2 particles.radius_max (the rims must "
+                                    "still close the opening between the rings)"));
+  if (!(c.disk_clearance > 0.0 && c.disk_clearance < c.radius_min))
+    throw std::invalid_argument(bad("geometry.disk_clearance", c.disk_clearance,
+                                    "must be in (0, particles.radius_min): no sphere may pass the disk"));
+  if (!(c.fill_height > 2.0 * c.ring_height && c.ring_height + c.sleeve_height > c.fill_height))
+    throw std::invalid_argument(bad("particles.fill_height", c.fill_height,
+                                    "must exceed both rings (2 ring_height) and stay below the sleeve top "
+                                    "(ring_height + sleeve_height)"));
+  const double dtR = rayleigh_time(c.soil, c.radius_min);
+  if (c.dt > 0.2 * dtR)
+    throw std::invalid_argument(bad("protocol.dt", c.dt, "must be <= 0.2 x the Rayleigh time " + std::to_string(dtR) + " s"));
+  if (c.bond_stage != "after_settling" && c.bond_stage != "after_consolidation")
+    throw std::invalid_argument("shear_box.bonds.stage = \"" + c.bond_stage +
+                                "\" is not allowed; allowed: after_settling, after_consolidation");
+  if (c.size_distribution != "uniform_radius" && c.size_distribution != "uniform_volume")
+    throw std::invalid_argument("shear_box.particles.size_distribution = \"" + c.size_distribution +
+                                "\" is not allowed; allowed: uniform_radius, uniform_volume");
+  if (!make_law(c.law)) throw std::invalid_argument("shear_box.contact.law = \"" + c.law + "\" is not a registered law");
+  if (c.bonds_enabled) {
+    pos("bonds.radius", c.bond.radius);
+    pos("bonds.normal_stiffness", c.bond.normal_stiffness);
+    pos("bonds.shear_stiffness", c.bond.shear_stiffness);
+    pos("bonds.normal_strength", c.bond.normal_strength);
+    pos("bonds.shear_strength", c.bond.shear_strength);
+  }
+}
+
+Sample prepare_sample(const ShearBoxConfig& c) {
+  validate(c);
+  Sample out;
+  System& s = out.system;
+  s.law = *make_law(c.law, c.tensile);
+  const int soil = s.materials.add(c.soil);
+  const int steel = s.materials.add({"wall", c.soil.young_modulus, c.soil.poisson_ratio, c.soil.density});
+  s.materials.set_interaction(soil, soil, {c.restitution, c.friction_particle});
+  s.materials.set_interaction(soil, steel, {c.restitution, c.friction_wall});
+
+  const double Rb = c.box_radius, h = c.ring_height;
+  s.walls.resize(rig::count);
+  s.walls[rig::base] = make_plane("base", Vec3::Zero(), Vec3::UnitZ(), steel);
+  s.walls[rig::lower_ring] = make_cylinder("lower_ring", Vec3::Zero(), Vec3::UnitZ(), Rb, h, steel);
+  s.walls[rig::lower_rim] = make_annulus("lower_rim", Vec3(0, 0, h), Vec3::UnitZ(), Rb, Rb + c.rim_width, steel);
+  s.walls[rig::upper_ring] = make_cylinder("upper_ring", Vec3(0, 0, h), Vec3::UnitZ(), Rb, c.sleeve_height, steel);
+  s.walls[rig::upper_rim] = make_annulus("upper_rim", Vec3(0, 0, h), Vec3::UnitZ(), Rb, Rb + c.rim_width, steel);
+  // The disk starts as a lid at the top of the sleeve and is lowered onto the bed for loading.
+  s.walls[rig::disk] = make_disc("disk", Vec3(0, 0, h + c.sleeve_height), -Vec3::UnitZ(), Rb - c.disk_clearance, steel);
+
+  // Fill: seeded random sequential placement of non-overlapping spheres in the cylinder.
+  std::mt19937_64 rng(c.seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double target = (1.0 - c.fill_porosity) * pi * Rb * Rb * 2.0 * h;
+  double volume = 0.0;
+  std::vector<double> radii;
+  while (volume < target) {
+    double r = c.radius_min + (c.radius_max - c.radius_min) * u(rng);
+    if (c.size_distribution == "uniform_volume") {
+      const double a = std::pow(c.radius_min, 3), b = std::pow(c.radius_max, 3);
+      r = std::cbrt(a + (b - a) * u(rng));
+    }
+    radii.push_back(r);
+    volume += 4.0 / 3.0 * pi * r * r * r;
+  }
+  std::sort(radii.begin(), radii.end(), std::greater<>());  // large first: easier to place
+  for (double r : radii) {
+    bool placed = false;
+    for (int attempt = 0; attempt < 200000 && !placed; ++attempt) {
+      const double rho = (Rb - r) * std::sqrt(u(rng)), phi = 2.0 * pi * u(rng);
+      const Vec3 x(rho * std::cos(phi), rho * std::sin(phi), r + (c.fill_height - 2.0 * r) * u(rng));
+      placed = true;
+      for (std::size_t k = 0; k < s.particles.size() && placed; ++k)
+        placed = (s.particles.x[k] - x).norm() > s.particles.radius[k] + r;
+      if (placed) s.particles.add(x, r, c.soil.density, soil, Vec3::Zero(), Vec3::Zero(), c.contact_radius_factor * r);
+    }
+    if (!placed)
+      throw std::invalid_argument("shear_box: could not place the loose fill; raise particles.fill_height (now " +
+                                  std::to_string(c.fill_height) + " m)");
+  }
+
+  s.settings.dt = c.dt;
+  s.settings.gravity = Vec3(0, 0, -9.81);
+  s.settings.skin = 0.25 * c.radius_min;
+  s.initialise();
+
+  // Settle under gravity until the largest speed is below settle_speed (checked every 100 steps,
+  // after a first 0.05 s so the fill has started to fall).
+  SampleReport& rep = out.report;
+  const auto chunk = 100;
+  while (s.time < c.settle_time_max) {
+    s.run(chunk);
+    if (s.time > 0.05 && max_speed(s.particles) < c.settle_speed) {
+      rep.settled_by_gravity = rep.settled = true;
+      break;
+    }
+  }
+  rep.settle_time_s = s.time;
+  // The explicit damped phase (reported), only when gravity alone did not settle the sample in time.
+  if (!rep.settled && c.settle_damping > 0.0) {
+    s.settings.viscous_damping = c.settle_damping;
+    const double t0 = s.time;
+    while (s.time - t0 < c.settle_damping_time_max) {
+      s.run(chunk);
+      if (max_speed(s.particles) < c.settle_speed) {
+        rep.settled = true;
+        break;
+      }
+    }
+    rep.damped_time_s = s.time - t0;
+    s.settings.viscous_damping = 0.0;
+  }
+  rep.final_max_speed = max_speed(s.particles);
+  rep.particles = s.particles.size();
+  rep.solid_volume_m3 = volume;
+  rep.bed_height_m = bed_top(s.particles);
+  rep.porosity = 1.0 - volume / (pi * Rb * Rb * rep.bed_height_m);
+  if (c.bonds_enabled && c.bond_stage == "after_settling") rep.bonds_formed = form_bonds(s.bonds, s.particles, c.bond);
+  return out;
+}
+
+ShearResult run_shear_test(const Sample& sample, const ShearBoxConfig& c, double load, const ProgressFn& progress) {
+  validate(c);
+  if (!(load > 0.0)) throw std::invalid_argument(bad("protocol.normal_loads", load, "every load must be > 0 [N]"));
+  System s = sample.system;
+  ShearResult res;
+  res.normal_load_N = load;
+  Disk disk{c.disk_mass};
+  using clock = std::chrono::steady_clock;
+  auto report = [&](const char* phase, double frac, clock::time_point t0, std::uint64_t steps) {
+    if (!progress) return;
+    const double el = std::chrono::duration<double>(clock::now() - t0).count();
+    const Wall& d = s.walls[rig::disk];
+    progress({phase, frac, el > 0 ? steps / el : 0.0,
+              -(s.walls[rig::upper_ring].force.x() + s.walls[rig::upper_rim].force.x() + d.force.x()), d.force.z()});
+  };
+
+  // Load: lower the disk to just above the bed, ramp the force, hold.
+  s.walls[rig::disk].origin.z() = bed_top(s.particles) + 1e-4;
+  const auto ramp = static_cast<std::uint64_t>(c.load_ramp_time / c.dt);
+  const auto hold = static_cast<std::uint64_t>(c.load_hold_time / c.dt);
+  auto t0 = clock::now();
+  for (std::uint64_t k = 0; k < ramp + hold; ++k) {
+    disk.step(s, load * std::min(1.0, double(k + 1) / double(std::max<std::uint64_t>(ramp, 1))));
+    if (k % 2000 == 0) report("load", double(k) / double(ramp + hold), t0, k);
+  }
+  if (c.bonds_enabled && c.bond_stage == "after_consolidation")
+    res.bonds_formed_at_load = form_bonds(s.bonds, s.particles, c.bond);
+  res.bed_height_loaded_m = s.walls[rig::disk].origin.z();
+  res.bonds_at_shear_start = s.bonds.intact_count();
+  for (std::size_t k = 0; k < s.bonds.size(); ++k) {
+    const auto [i, j] = s.bonds.pair[k];
+    if (s.bonds.intact[k] && (s.particles.x[i].z() - c.ring_height) * (s.particles.x[j].z() - c.ring_height) < 0.0)
+      ++res.bonds_crossing_plane;
+  }
+  const std::size_t breaks_before = s.bonds.breaks.size();
+
+  // Shear: the upper ring, its rim and (by default) the disk move along +x at constant speed.
+  const Vec3 vs(c.shear_speed, 0, 0);
+  s.walls[rig::upper_ring].velocity = vs;
+  s.walls[rig::upper_rim].velocity = vs;
+  if (c.disk_moves_with_ring) s.walls[rig::disk].velocity.x() = c.shear_speed;
+  const double x0 = s.walls[rig::upper_ring].origin.x(), z0 = s.walls[rig::disk].origin.z(), t_start = s.time;
+  const auto steps = static_cast<std::uint64_t>(std::llround(c.shear_distance / c.shear_speed / c.dt));
+  const auto every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(c.record_interval / c.dt)));
+  double normal_sum = 0.0;
+  t0 = clock::now();
+  for (std::uint64_t k = 0; k <= steps; ++k) {
+    if (k > 0) disk.step(s, load);
+    normal_sum += s.walls[rig::disk].force.z();
+    if (k % every == 0) {
+      ShearRecord r{};
+      const Wall &ur = s.walls[rig::upper_ring], &um = s.walls[rig::upper_rim], &d = s.walls[rig::disk];
+      r.time_s = s.time - t_start;
+      r.shear_displacement_m = ur.origin.x() - x0;
+      r.force_ring_N = -ur.force.x();
+      r.force_rim_N = -um.force.x();
+      r.force_disk_N = -d.force.x();
+      r.shear_force_N = r.force_ring_N + r.force_rim_N + r.force_disk_N;
+      r.fixed_part_force_N =
+          s.walls[rig::lower_ring].force.x() + s.walls[rig::lower_rim].force.x() + s.walls[rig::base].force.x();
+      r.normal_force_N = d.force.z();
+      r.disk_height_m = d.origin.z();
+      r.dilation_m = d.origin.z() - z0;
+      r.kinetic_energy_J = s.kinetic_energy();
+      r.intact_bonds = s.bonds.intact_count();
+      r.contacts = s.contact_count();
+      r.wall_contacts = s.wall_contact_count();
+      r.escaped = escaped_count(s, c);
+      for (std::size_t b = 0; b < s.bonds.size(); ++b) {
+        const auto [i, j] = s.bonds.pair[b];
+        if (!s.bonds.intact[b]) continue;
+        const bool i_up = s.particles.x[i].z() >= c.ring_height, j_up = s.particles.x[j].z() >= c.ring_height;
+        if (i_up == j_up) continue;
+        // Bond force on i is along tension n + shear; the force on the lower particle from the upper one.
+        const Vec3 n = (s.particles.x[j] - s.particles.x[i]).normalized();
+        const Vec3 f_on_i = s.bonds.tension[b] * n + s.bonds.shear[b];
+        r.bond_shear_N += i_up ? -f_on_i.x() : f_on_i.x();
+      }
+      res.max_escaped = std::max(res.max_escaped, r.escaped);
+      res.records.push_back(r);
+      if (k % (every * 20) == 0) report("shear", double(k) / double(steps), t0, k);
+    }
+  }
+  res.mean_normal_force_N = normal_sum / double(steps + 1);
+  res.breaks.assign(s.bonds.breaks.begin() + static_cast<std::ptrdiff_t>(breaks_before), s.bonds.breaks.end());
+  return res;
+}
+
+}  // namespace dem

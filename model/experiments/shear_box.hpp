@@ -1,0 +1,113 @@
+#pragma once
+// The direct shear test of Kotrocz & Kerenyi (2016) as phases over a System (SPEC §3):
+//   fill -> settle under gravity (and, only if configured and needed, an explicit damped phase)
+//   -> bond -> load through a rigid disk free to move vertically -> shear the upper ring.
+// Walls: base plane; lower ring (fixed) with a rim flange at the shear plane; upper ring (moving) with
+// its own rim flange; the loading disk inside the upper ring. The rims close the opening between the
+// rings when the upper ring moves, so no particle can leave through it.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bonds/bonds.hpp"
+#include "contact/contact_law.hpp"
+#include "integrate/system.hpp"
+#include "materials/materials.hpp"
+
+namespace dem {
+
+struct ShearBoxConfig {
+  // Geometry [m]
+  double box_radius = 0.032;       // inner radius of both rings
+  double ring_height = 0.0127;     // each ring; the shear plane is at z = ring_height
+  double rim_width = 0.020;        // radial width of the rim flanges: > shear distance + 2 radius_max
+  double disk_clearance = 0.0005;  // loading-disk radius = box_radius - disk_clearance
+  double sleeve_height = 0.08;     // upper-ring wall height above the shear plane (holds the loose fill)
+  // Particles
+  double radius_min = 0.002, radius_max = 0.0045;  // [m]
+  std::string size_distribution = "uniform_radius";  // or "uniform_volume"
+  double contact_radius_factor = 4.0 / 3.0;  // R_contact / R (Table 1: 2.67-6 mm for 2-4.5 mm)
+  double fill_porosity = 0.415;  // particles are generated until their volume is (1 - this) x both rings
+  double fill_height = 0.085;    // the loose fill is placed in 0 <= z <= fill_height
+  unsigned seed = 1;
+  // Material and contact (Table 1)
+  Material soil{"soil", 2.0 * 2.88e6 * 1.3, 0.3, 1800.0};  // E from G = 2.88 MPa, nu = 0.3
+  double restitution = 0.5, friction_particle = 0.6, friction_wall = 0.5;
+  std::string law = "hertz_mindlin";
+  TensileDamping tensile = TensileDamping::keep;
+  // Bonds (Table 1)
+  bool bonds_enabled = true;
+  BondParams bond{1.2e7, 1.2e7, 7.738e4, 3.869e4, 1.2e-3, false};
+  std::string bond_stage = "after_settling";  // or "after_consolidation"
+  // Protocol
+  double dt = 1e-5;                 // [s]
+  double settle_speed = 1e-5;       // settled when the largest particle speed is below this [m/s]
+  double settle_time_max = 1.5;     // cap of the gravity-only settling [s]
+  double settle_damping = 20.0;     // rate [1/s] of the explicit damped phase after the cap (0 = none)
+  double settle_damping_time_max = 1.5;  // cap of the damped phase [s]
+  double disk_mass = 0.1;           // [kg] of the loading disk (its weight is not added to the load)
+  double load_ramp_time = 0.05, load_hold_time = 0.15;  // [s]
+  double shear_speed = 0.83e-3;     // [m/s] (10 x the lab rate)
+  double shear_distance = 8e-3;     // [m]
+  double record_interval = 0.01;    // [s]
+  bool disk_moves_with_ring = true;
+};
+
+// Throws std::invalid_argument naming the key, the value and the allowed range.
+void validate(const ShearBoxConfig& c);
+
+// Wall indices of the rig inside the System.
+namespace rig {
+enum Wall : int { base = 0, lower_ring, lower_rim, upper_ring, upper_rim, disk, count };
+}
+
+struct SampleReport {
+  std::size_t particles = 0;
+  double solid_volume_m3 = 0.0;
+  double bed_height_m = 0.0;  // top of the highest sphere after settling
+  double porosity = 0.0;      // 1 - V_solid / (pi R_box^2 bed_height)
+  double settle_time_s = 0.0, damped_time_s = 0.0, final_max_speed = 0.0;
+  bool settled_by_gravity = false, settled = false;
+  std::size_t bonds_formed = 0;
+};
+
+struct Sample {
+  System system;
+  SampleReport report;
+};
+
+// Fills, settles and (for bond_stage = after_settling) bonds a sample. Deterministic for a given seed.
+Sample prepare_sample(const ShearBoxConfig& c);
+
+struct ShearRecord {
+  double time_s, shear_displacement_m, shear_force_N, fixed_part_force_N, normal_force_N, disk_height_m,
+      dilation_m, kinetic_energy_J;
+  double force_ring_N, force_rim_N, force_disk_N;  // the shear force split by moving wall
+  double bond_shear_N;  // x force that intact bonds carry across the shear plane (upper on lower part)
+  std::size_t intact_bonds, contacts, wall_contacts, escaped;
+};
+
+struct ShearResult {
+  double normal_load_N = 0.0;
+  double bed_height_loaded_m = 0.0;  // disk height at the start of shear
+  std::size_t bonds_at_shear_start = 0, bonds_crossing_plane = 0, bonds_formed_at_load = 0;
+  double mean_normal_force_N = 0.0;  // over the shear phase
+  std::size_t max_escaped = 0;
+  std::vector<ShearRecord> records;
+  std::vector<BondBreak> breaks;  // during the shear phase
+};
+
+struct Progress {
+  const char* phase;
+  double fraction;  // of the phase
+  double steps_per_s;
+  double shear_force_N, normal_force_N;
+};
+using ProgressFn = std::function<void(const Progress&)>;
+
+// Loads a copy of the sample with normal_load_N and shears it.
+ShearResult run_shear_test(const Sample& sample, const ShearBoxConfig& c, double normal_load_N,
+                           const ProgressFn& progress = {});
+
+}  // namespace dem

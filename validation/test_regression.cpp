@@ -1,0 +1,29 @@
+// Regression: a short shear-box run against the stored golden time series (data/golden/).
+// Tolerance: 1e-6 relative (+1e-9 absolute) on every recorded column; the run is deterministic, so
+// the tolerance only absorbs printing precision (10 digits). After an intended physics change,
+// regenerate with scripts/regenerate_golden.sh.
+#include <catch2/catch.hpp>
+
+#include "csv.hpp"
+#include "experiments/shear_box.hpp"
+#include "io/shear_config.hpp"
+#include "io/toml_config.hpp"
+
+TEST_CASE("golden shear-box time series", "[regression]") {
+  const std::string dir = std::string(SHEARBOX_DATA_DIR) + "/golden/";
+  const auto cfg = dem::io::read_series(dem::io::parse_toml(dir + "small.toml"));
+  const dem::Sample s = dem::prepare_sample(cfg.box);
+  const dem::ShearResult r = dem::run_shear_test(s, cfg.box, cfg.normal_loads.at(0));
+  auto golden = validation::read_csv(dir + "small_100N.csv");
+  REQUIRE(golden["time_s"].size() == r.records.size());
+  auto close = [](double a, double b) { return std::abs(a - b) <= 1e-6 * std::abs(b) + 1e-9; };
+  for (std::size_t k = 0; k < r.records.size(); ++k) {
+    const auto& q = r.records[k];
+    INFO("record " << k);
+    CHECK(close(q.shear_displacement_m, golden["shear_displacement_m"][k]));
+    CHECK(close(q.shear_force_N, golden["shear_force_N"][k]));
+    CHECK(close(q.normal_force_N, golden["normal_force_N"][k]));
+    CHECK(close(q.dilation_m, golden["dilation_m"][k]));
+    CHECK(q.intact_bonds == golden["intact_bonds"][k]);
+  }
+}
