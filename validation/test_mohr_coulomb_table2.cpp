@@ -52,6 +52,6 @@ TEST_CASE("peak finder: raw maximum and moving average", "[validation]") {
   const auto p = find_peak(x, y, 3);
   CHECK(p.raw == 5);
   CHECK(p.raw_at == 2);
-  CHECK(p.smoothed == Approx(7.0 / 3.0));  // (1 + 5 + 1) / 3 at x = 2
-  CHECK(p.smoothed_at == 2);
+  CHECK(p.smoothed == Approx(8.0 / 3.0));  // windows of 3: 2, 7/3, 8/3, 2, 7/3; the largest, (5 + 1 + 2) / 3, at x = 3
+  CHECK(p.smoothed_at == 3);
 }
