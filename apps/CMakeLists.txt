@@ -29,6 +29,28 @@ foreach(bad
     COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -DSET=${set} -DPATTERN=${pattern}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/expect_rejection.cmake)
 endforeach()
+# The shear-box configuration: errors before any long computation (shearbox check validates only).
+add_test(NAME cli.check_defaults COMMAND shearbox check)
+set_tests_properties(cli.check_defaults PROPERTIES PASS_REGULAR_EXPRESSION "dt / T_R +0.059")
+add_test(NAME cli.config_dump_roundtrip
+  COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/config_roundtrip.cmake)
+foreach(bad
+    "box_too_small|particles.radius_max=0.02|particles.radius_max"
+    "shear_beyond_rims|protocol.shear_distance=0.015|rim_width"
+    "load_too_big|series.normal_loads=[200,400,60000]|more than the disk can apply"
+    "unknown_key|protocol.shear_sped=1|unknown key 'protocol.shear_sped'"
+    "wrong_type|protocol.dt=\"fast\"|protocol.dt"
+    "dt_too_large|protocol.dt=1e-4|Rayleigh"
+    "bad_stage|bonds.stage=before|after_settling"
+    "negative_load|series.normal_loads=[-200]|series.normal_loads")
+  string(REPLACE "|" ";" parts "${bad}")
+  list(GET parts 0 name)
+  list(GET parts 1 set)
+  list(GET parts 2 pattern)
+  add_test(NAME cli.check_rejects_${name}
+    COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -DCOMMAND=check -DSET=${set} -DPATTERN=${pattern}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/expect_rejection.cmake)
+endforeach()
 add_test(NAME cli.unknown_option COMMAND shearbox verify --no-such-option)
 set_tests_properties(cli.unknown_option PROPERTIES WILL_FAIL TRUE)
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
