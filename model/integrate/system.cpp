@@ -52,7 +52,24 @@ void System::initialise() {
 }
 
 void System::refresh_neighbours() {
-  if (!neighbours_.update(particles.x, particles.radius)) return;
+  double wall_motion = 0.0;
+  const bool walls_new = wall_origin_at_build_.size() != walls.size();
+  for (std::size_t w = 0; w < walls.size() && !walls_new; ++w)
+    wall_motion = std::max(wall_motion, (walls[w].origin - wall_origin_at_build_[w]).norm());
+  if (!neighbours_.update(particles.x, particles.radius, walls_new, wall_motion)) return;
+  // Wall candidates: every wall within radius + skin of the particle now.
+  const Particles& p = particles;
+  wall_cand_start_.assign(p.size() + 1, 0);
+  wall_cand_.clear();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      WallTouch t;
+      if (touch(walls[w], p.x[i], p.radius[i] + settings.skin, t)) wall_cand_.push_back(static_cast<std::uint32_t>(w));
+    }
+    wall_cand_start_[i + 1] = static_cast<std::uint32_t>(wall_cand_.size());
+  }
+  wall_origin_at_build_.resize(walls.size());
+  for (std::size_t w = 0; w < walls.size(); ++w) wall_origin_at_build_[w] = walls[w].origin;
   const auto& old_pairs = neighbours_.previous_pairs();
   // Carry each contact's history to its (i, j) key in the new, sorted list (a merge of two sorted lists).
   const auto& fresh = neighbours_.pairs();
@@ -106,7 +123,10 @@ void System::wall_contacts(const Law& law) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     std::array<WallTouch, max_walls> touches;
     std::array<bool, max_walls> hit{};
-    for (std::size_t w = 0; w < nw; ++w) hit[w] = touch(walls[w], p.x[i], p.radius[i], touches[w]);
+    for (std::uint32_t e = wall_cand_start_[i]; e < wall_cand_start_[i + 1]; ++e) {
+      const std::uint32_t w = wall_cand_[e];
+      hit[w] = touch(walls[w], p.x[i], p.radius[i], touches[w]);
+    }
     // One physical contact seen by two primitives (a sphere on the seam of a ring and its rim, or on
     // the edge shared by two walls) has two nearly parallel normals: keep only the deeper one.
     if (merge_cos < 1.0)

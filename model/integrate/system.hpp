@@ -77,6 +77,10 @@ class System {
   void refresh_neighbours();
 
   NeighbourList neighbours_;
+  // Walls each particle may touch before the next rebuild (compressed rows), and the wall origins at
+  // the last build: a wall that moves uses up skin like a particle that moves.
+  std::vector<std::uint32_t> wall_cand_start_, wall_cand_;
+  std::vector<Vec3> wall_origin_at_build_;
   std::vector<Vec3> v_pred_, w_pred_;  // v + dt/2 f/m, w + dt/2 t/I with the previous step's loads
   std::vector<ContactHistory> history_;  // parallel to neighbours_.pairs()
   std::vector<Vec3> pair_f_, pair_ti_, pair_tj_;

@@ -91,10 +91,11 @@ void Incidence::build(const std::vector<Pair>& pairs, std::size_t n_particles) {
   }
 }
 
-bool NeighbourList::update(const std::vector<Vec3>& x, const std::vector<double>& radius, bool force) {
-  bool need = force || x_at_build_.size() != x.size();
+bool NeighbourList::update(const std::vector<Vec3>& x, const std::vector<double>& radius, bool force,
+                           double other_motion) {
+  bool need = force || x_at_build_.size() != x.size() || other_motion >= 0.5 * skin;
   if (!need) {
-    const double limit2 = 0.25 * skin * skin;
+    const double limit = 0.5 * skin - other_motion, limit2 = limit * limit;
     for (std::size_t i = 0; i < x.size() && !need; ++i) need = (x[i] - x_at_build_[i]).squaredNorm() > limit2;
   }
   if (!need) return false;

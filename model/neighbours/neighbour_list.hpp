@@ -32,8 +32,10 @@ class NeighbourList {
  public:
   double skin = 0.0;
 
-  // Rebuilds when needed; returns true if it rebuilt.
-  bool update(const std::vector<Vec3>& x, const std::vector<double>& radius, bool force = false);
+  // Rebuilds when needed; returns true if it rebuilt. other_motion: how far anything else the list
+  // vouches for (walls) has moved since the last build; it uses up part of the skin.
+  bool update(const std::vector<Vec3>& x, const std::vector<double>& radius, bool force = false,
+              double other_motion = 0.0);
   const std::vector<Pair>& pairs() const { return pairs_; }
   // The list before the last rebuild (to carry per-pair history across it).
   const std::vector<Pair>& previous_pairs() const { return previous_; }

@@ -101,3 +101,22 @@ TEST_CASE("a sphere on the seam of two stacked rings is one contact, not two", "
   CHECK(seam.z() == Approx(one.z()).margin(1e-12));
   CHECK(doubled.norm() > 1.2 * one.norm());  // without the merge the rim edges add a second, tilted contact
 }
+
+TEST_CASE("a wall moving towards a resting sphere is seen in time (wall motion uses up the skin)", "[verification]") {
+  System s;
+  const int m = s.materials.add({"a", 1e7, 0.3, 2000.0});
+  s.particles.add(Vec3(0, 0, 0.02), 0.005, 2000.0, m);
+  s.walls.push_back(make_plane("piston", Vec3::Zero(), Vec3::UnitZ(), m));
+  s.walls[0].velocity = Vec3(0, 0, 0.5);
+  s.settings.dt = 1e-6;
+  s.settings.skin = 1e-3;
+  s.initialise();
+  // The gap of 15 mm closes after 0.03 s; from then on the wall must push the sphere.
+  double first_contact = -1.0;
+  while (s.time < 0.035 && first_contact < 0.0) {
+    s.step();
+    if (s.wall_contact_count() > 0) first_contact = s.time;
+  }
+  CHECK(first_contact == Approx(0.03).margin(2e-6));
+  CHECK(s.neighbour_builds() > 10);
+}
