@@ -16,26 +16,22 @@ ShearBoxConfig reduced() {
   c.record_interval = 2e-3;
   return c;
 }
-const Sample& paper_sample() {
-  static const Sample s = prepare_sample(reduced());
-  return s;
-}
 }  // namespace
 
-TEST_CASE("shear box: the paper's sample settles and bonds", "[validation]") {
-  const SampleReport& r = paper_sample().report;
+// One test case, so that the (expensive) sample is prepared once per process.
+TEST_CASE("shear box: the paper's sample settles, bonds, and shears with the right physics", "[validation]") {
+  const Sample sample = prepare_sample(reduced());
+  const SampleReport& r = sample.report;
   INFO("particles " << r.particles << " porosity " << r.porosity << " bed " << r.bed_height_m);
   CHECK(r.settled);
   CHECK(r.final_max_speed < 1e-5);
   CHECK(r.particles > 250);
   CHECK(r.bed_height_m > 2 * 0.0127);  // the settled sample fills both rings
   CHECK(r.bonds_formed > r.particles);
-}
 
-TEST_CASE("shear box: physics during shear at 200, 400, 600 N", "[validation]") {
   const ShearBoxConfig c = reduced();
   for (double load : {200.0, 400.0, 600.0}) {
-    const ShearResult r = run_shear_test(paper_sample(), c, load);
+    const ShearResult r = run_shear_test(sample, c, load);
     INFO("load " << load);
     REQUIRE(r.records.size() > 100);
     // The disk holds the target load on time average.
