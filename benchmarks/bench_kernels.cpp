@@ -1,0 +1,68 @@
+// Kernel benchmarks: contact evaluation per law (ns per contact), bond update (ns per bond), neighbour
+// rebuild (ns per particle).
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "bonds/bonds.hpp"
+#include "contact/registry.hpp"
+#include "neighbours/neighbour_list.hpp"
+#include "workloads.hpp"
+
+namespace {
+
+template <class Law>
+void BM_ContactLaw(benchmark::State& state) {
+  // 4096 random contact states of the paper's material, evaluated in a loop.
+  dem::MaterialTable t;
+  const int m = t.add({"soil", 2.0 * 2.88e6 * 1.3, 0.3, 1800.0});
+  t.set_interaction(m, m, {0.5, 0.6});
+  t.finalise();
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<dem::ContactState> states(4096);
+  std::vector<dem::ContactHistory> hist(states.size());
+  for (auto& s : states) {
+    s.overlap = 1e-5 * (1.0 + u(rng));
+    s.n = dem::Vec3(u(rng), u(rng), u(rng)).normalized();
+    s.vrel = s.vrel_damping = 1e-3 * dem::Vec3(u(rng), u(rng), u(rng));
+    s.Rstar = 0.0015;
+    s.mstar = 1e-4;
+    s.dt = 1e-5;
+  }
+  const Law law{};
+  const dem::PairParams& p = t.pair(m, m);
+  for (auto _ : state) {
+    for (std::size_t k = 0; k < states.size(); ++k) benchmark::DoNotOptimize(law.evaluate(p, states[k], hist[k]));
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(states.size()));
+  state.counters["ns_per_contact"] =
+      benchmark::Counter(static_cast<double>(states.size()), benchmark::Counter::kIsIterationInvariantRate |
+                                                                  benchmark::Counter::kInvert);
+}
+BENCHMARK_TEMPLATE(BM_ContactLaw, dem::HertzMindlinEDEM);
+BENCHMARK_TEMPLATE(BM_ContactLaw, dem::HertzMindlinIncremental);
+
+void BM_BondUpdate(benchmark::State& state) {
+  dem::Sample s = bench::shear_box_sample(true);
+  dem::BondOutput out;
+  for (auto _ : state) dem::update_bonds(s.system.bonds, s.system.particles, 1e-5, 0.0, out);
+  state.counters["bonds"] = static_cast<double>(s.system.bonds.size());
+  state.counters["ns_per_bond"] = benchmark::Counter(static_cast<double>(s.system.bonds.size()),
+                                                     benchmark::Counter::kIsIterationInvariantRate |
+                                                         benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_BondUpdate);
+
+void BM_NeighbourRebuild(benchmark::State& state) {
+  const dem::System s = bench::dense_packing(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(dem::find_pairs(s.particles.x, s.particles.radius, s.settings.skin));
+  state.SetComplexityN(state.range(0));
+  state.counters["ns_per_particle"] = benchmark::Counter(static_cast<double>(state.range(0)),
+                                                         benchmark::Counter::kIsIterationInvariantRate |
+                                                             benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_NeighbourRebuild)->Arg(1000)->Arg(10000)->Arg(100000)->Complexity()->Unit(benchmark::kMillisecond);
+
+}  // namespace

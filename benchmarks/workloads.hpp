@@ -1,0 +1,15 @@
+#pragma once
+// Workloads shared by the benchmarks (and the peer-race exporter): the paper's shear-box sample and
+// dense polydisperse packings of N spheres.
+#include <cstddef>
+
+#include "experiments/shear_box.hpp"
+#include "integrate/system.hpp"
+
+namespace bench {
+// The settled shear-box sample of the paper's configuration (seed 1), bonded or not, cached per process.
+const dem::Sample& shear_box_sample(bool bonded);
+// A dense packing of n spheres (radius 1.8-2.2 mm) on a jittered cubic lattice with small overlaps and
+// random velocities, paper material, no walls, no gravity. Deterministic.
+dem::System dense_packing(std::size_t n);
+}  // namespace bench
