@@ -15,6 +15,7 @@ add_executable(verification_tests
   tests/test_units.cpp
   tests/test_history_and_impact.cpp
   tests/test_walls.cpp
+  tests/test_guards.cpp
 )
 target_link_libraries(verification_tests PRIVATE dem_verification Catch2::Catch2)
 

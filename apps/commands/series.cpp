@@ -48,12 +48,12 @@ std::string timeseries_csv(const dem::ShearResult& r) {
   o.precision(10);
   o << "time_s,shear_displacement_m,shear_force_N,normal_force_N,dilation_m,intact_bonds,disk_height_m,"
        "fixed_part_force_N,force_ring_N,force_rim_N,force_disk_N,bond_shear_N,contacts,wall_contacts,"
-       "kinetic_energy_J,escaped\n";
+       "kinetic_energy_J,escaped,max_overlap_ratio\n";
   for (const auto& q : r.records)
     o << q.time_s << ',' << q.shear_displacement_m << ',' << q.shear_force_N << ',' << q.normal_force_N << ','
       << q.dilation_m << ',' << q.intact_bonds << ',' << q.disk_height_m << ',' << q.fixed_part_force_N << ','
       << q.force_ring_N << ',' << q.force_rim_N << ',' << q.force_disk_N << ',' << q.bond_shear_N << ',' << q.contacts
-      << ',' << q.wall_contacts << ',' << q.kinetic_energy_J << ',' << q.escaped << '\n';
+      << ',' << q.wall_contacts << ',' << q.kinetic_energy_J << ',' << q.escaped << ',' << q.max_overlap_ratio << '\n';
   return o.str();
 }
 
@@ -276,6 +276,7 @@ int run_series(const SeriesOptions& o) {
                      {"bonds_crossing_shear_plane", r0.bonds_crossing_plane},
                      {"bonds_broken_in_shear", r0.breaks.size()},
                      {"max_escaped_particles", r0.max_escaped},
+                     {"max_overlap_ratio", r0.max_overlap_ratio},
                      {"at_peak", {{"force_ring_N", q.force_ring_N}, {"force_rim_N", q.force_rim_N},
                                   {"force_disk_N", q.force_disk_N}, {"bond_shear_N", q.bond_shear_N},
                                   {"dilation_m", q.dilation_m}}}});

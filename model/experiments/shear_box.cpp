@@ -58,6 +58,17 @@ std::size_t escaped_count(const System& s, const ShearBoxConfig& c) {
   }
   return n;
 }
+// The first particle outside the rig (for the guard's message).
+std::size_t first_escaped(const System& s, const ShearBoxConfig& c) {
+  const Vec3 upper = s.walls[rig::upper_ring].origin;
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {
+    const Vec3& x = s.particles.x[i];
+    const double ax = x.z() < c.ring_height ? 0.0 : upper.x(), ay = x.z() < c.ring_height ? 0.0 : upper.y();
+    if (x.z() < 0.0 || x.z() > s.walls[rig::disk].origin.z() || std::hypot(x.x() - ax, x.y() - ay) > c.box_radius)
+      return i;
+  }
+  return s.particles.size();
+}
 }  // namespace
 
 void validate(const ShearBoxConfig& c) {
@@ -278,7 +289,14 @@ ShearResult run_shear_test(const Sample& sample, const ShearBoxConfig& c, double
       r.intact_bonds = s.bonds.intact_count();
       r.contacts = s.contact_count();
       r.wall_contacts = s.wall_contact_count();
+      r.max_overlap_ratio = s.max_overlap_ratio();
+      res.max_overlap_ratio = std::max(res.max_overlap_ratio, r.max_overlap_ratio);
       r.escaped = escaped_count(s, c);
+      if (r.escaped > 0)
+        throw SimulationError("step " + std::to_string(s.steps) + " (shear displacement " +
+                              std::to_string(r.shear_displacement_m) + " m, load " + std::to_string(load) + " N): " +
+                              std::to_string(r.escaped) + " particle(s) outside the rig (first: " +
+                              std::to_string(first_escaped(s, c)) + ")");
       for (std::size_t b = 0; b < s.bonds.size(); ++b) {
         const auto [i, j] = s.bonds.pair[b];
         if (!s.bonds.intact[b]) continue;

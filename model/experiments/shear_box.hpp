@@ -85,6 +85,7 @@ struct ShearRecord {
       dilation_m, kinetic_energy_J;
   double force_ring_N, force_rim_N, force_disk_N;  // the shear force split by moving wall
   double bond_shear_N;  // x force that intact bonds carry across the shear plane (upper on lower part)
+  double max_overlap_ratio;  // largest sphere-sphere overlap / smaller radius
   std::size_t intact_bonds, contacts, wall_contacts, escaped;
 };
 
@@ -94,6 +95,7 @@ struct ShearResult {
   std::size_t bonds_at_shear_start = 0, bonds_crossing_plane = 0, bonds_formed_at_load = 0;
   double mean_normal_force_N = 0.0;  // over the shear phase
   std::size_t max_escaped = 0;
+  double max_overlap_ratio = 0.0;  // over the shear phase
   std::vector<ShearRecord> records;
   std::vector<BondBreak> breaks;  // during the shear phase
 };

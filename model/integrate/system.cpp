@@ -6,6 +6,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <sstream>
+#include <string>
 #include <stdexcept>
 
 namespace dem {
@@ -33,6 +35,15 @@ void System::initialise() {
   for (std::size_t i = 0; i < particles.size(); ++i)
     if (particles.material[i] < 0 || particles.material[i] >= materials.size())
       throw std::invalid_argument("particle " + std::to_string(i) + " names a material that does not exist");
+  if (!settings.allow_large_dt && particles.size() > 0) {
+    const double tr = rayleigh_time_step(*this);
+    if (settings.dt > 0.2 * tr) {
+      std::ostringstream o;
+      o << "settings.dt = " << settings.dt << " s is above 0.2 x the Rayleigh time of the smallest particle ("
+        << 0.2 * tr << " s); lower it";
+      throw std::invalid_argument(o.str());
+    }
+  }
   if (settings.skin <= 0.0 && particles.size() > 0)
     settings.skin = 0.2 * *std::min_element(particles.radius.begin(), particles.radius.end());
   neighbours_.skin = settings.skin;
@@ -255,12 +266,66 @@ void System::step() {
   time += dt;
   ++steps;
   evaluate_forces();
+  if (settings.guard_interval > 0 && steps % settings.guard_interval == 0) check_guards();
 #pragma omp parallel for schedule(static) if (parallel_worthwhile(n))
   for (std::size_t i = 0; i < n; ++i) {
     if (p.motion[i] != Motion::free) continue;
     p.v[i] += h * p.inv_mass[i] * p.f[i];
     p.w[i] += h * p.inv_inertia[i] * p.t[i];
   }
+}
+
+void System::check_guards() const {
+  const Particles& p = particles;
+  auto fail = [&](const std::string& what) {
+    throw SimulationError("step " + std::to_string(steps) + " (t = " + std::to_string(time) + " s): " + what);
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const char* bad = !p.x[i].allFinite()   ? "position"
+                      : !p.v[i].allFinite() ? "velocity"
+                      : !p.w[i].allFinite() ? "spin"
+                      : !p.f[i].allFinite() ? "force"
+                      : !p.t[i].allFinite() ? "torque"
+                                            : nullptr;
+    if (bad) fail("particle " + std::to_string(i) + " has a non-finite " + bad);
+  }
+  const auto& pairs = neighbours_.pairs();
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (!touching_[k]) continue;
+    const auto [i, j] = pairs[k];
+    const double overlap = p.radius[i] + p.radius[j] - (p.x[j] - p.x[i]).norm();
+    const double limit = settings.max_overlap_fraction * std::min(p.radius[i], p.radius[j]);
+    if (overlap > limit) {
+      std::ostringstream o;
+      o << "contact of particles " << i << " and " << j << " overlaps " << overlap << " m, above "
+        << settings.max_overlap_fraction << " x the smaller radius (" << limit << " m)";
+      fail(o.str());
+    }
+  }
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      WallTouch t;
+      if (wall_touching_[i * walls.size() + w] && touch(walls[w], p.x[i], p.radius[i], t) &&
+          t.overlap > settings.max_overlap_fraction * p.radius[i]) {
+        std::ostringstream o;
+        o << "particle " << i << " overlaps wall '" << walls[w].name << "' by " << t.overlap << " m, above "
+          << settings.max_overlap_fraction << " x its radius";
+        fail(o.str());
+      }
+    }
+}
+
+double System::max_overlap_ratio() const {
+  const Particles& p = particles;
+  const auto& pairs = neighbours_.pairs();
+  double worst = 0.0;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (!touching_[k]) continue;
+    const auto [i, j] = pairs[k];
+    const double overlap = p.radius[i] + p.radius[j] - (p.x[j] - p.x[i]).norm();
+    worst = std::max(worst, overlap / std::min(p.radius[i], p.radius[j]));
+  }
+  return worst;
 }
 
 std::size_t System::contact_count() const {

@@ -6,6 +6,7 @@
 // for each particle, its pairs in increasing pair order. Contact histories live in a flat array
 // parallel to the sorted neighbour list and are carried across rebuilds by their (i, j) key.
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "bonds/bonds.hpp"
@@ -26,6 +27,20 @@ struct Settings {
   // Two wall contacts of one sphere whose normals are closer than this angle are one physical contact
   // seen by two primitives (a seam or shared edge); only the deeper is kept. 0 disables the merge.
   double wall_merge_angle_deg = 30.0;
+  // Guards, checked every guard_interval steps (0 = never): non-finite positions, velocities, spins or
+  // loads, and overlaps above max_overlap_fraction of the smaller radius, stop the run. The default 1.0
+  // stops only where the contact law has lost all meaning (a centre reaching the other surface): the
+  // paper's soft spheres (G = 2.88 MPa) do reach overlaps of half their radius under load (README).
+  std::uint64_t guard_interval = 100;
+  double max_overlap_fraction = 1.0;
+  // dt above 0.2 x the smallest Rayleigh time is refused at initialise unless allowed (tests that
+  // impose the motion instead of integrating it allow it).
+  bool allow_large_dt = false;
+};
+
+// A guard stopped the simulation; the message names the step, the particle or contact and the quantity.
+struct SimulationError : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 inline constexpr std::size_t max_walls = 32;
@@ -68,6 +83,8 @@ class System {
   // Force of wall w on particle p in the last evaluation.
   const Vec3& wall_force_on(std::size_t p, std::size_t w) const { return wall_f_[p * walls.size() + w]; }
   double kinetic_energy() const;  // translational + rotational [J]
+  // Largest sphere-sphere overlap divided by the smaller radius, over the contacts of the last evaluation.
+  double max_overlap_ratio() const;
 
  private:
   template <class Law>
@@ -75,6 +92,7 @@ class System {
   template <class Law>
   void wall_contacts(const Law& law);
   void refresh_neighbours();
+  void check_guards() const;
 
   NeighbourList neighbours_;
   // Walls each particle may touch before the next rebuild (compressed rows), and the wall origins at

@@ -210,6 +210,7 @@ std::vector<CaseResult> objectivity(const AnyLaw&) {
     for (auto& mo : s.particles.motion) mo = Motion::fixed;
     s.settings.particle_contacts = false;
     s.settings.dt = dt;
+    s.settings.allow_large_dt = true;  // the motion is imposed, not integrated
     const std::vector<Vec3> x0 = s.particles.x;
     Vec3 c = Vec3::Zero();
     for (const Vec3& x : x0) c += x / double(x0.size());
@@ -241,6 +242,7 @@ std::vector<CaseResult> objectivity(const AnyLaw&) {
     const std::vector<Vec3> x0 = s.particles.x;
     const Vec3 c = 0.5 * (x0[0] + x0[1]);
     s.settings.dt = dt;
+    s.settings.allow_large_dt = true;  // the motion is imposed, not integrated
     const auto steps = static_cast<std::uint64_t>(turns / dt);
     for (std::uint64_t k = 1; k <= steps; ++k) {
       rigid_motion(s, x0, c, omega, vc, k * dt);
@@ -317,6 +319,7 @@ std::vector<CaseResult> paper_bond(const AnyLaw&) {
     System s = bonded_pair(bp, R, d0, 1800.0);
     for (auto& mo : s.particles.motion) mo = Motion::fixed;
     s.settings.dt = dt;
+    s.settings.allow_large_dt = true;  // the motion is imposed, not integrated
     s.initialise();
     std::uint64_t k = 0;
     while (s.bonds.intact[0] && k < 100000) {
@@ -337,6 +340,7 @@ std::vector<CaseResult> paper_bond(const AnyLaw&) {
     // displacement is d0 asinh(s/d0) for an offset s; it breaks at s = d0 sinh(tau_c/(S_t d0)).
     System s2 = bonded_pair(bp, R, d0, 1800.0);
     s2.settings.dt = dt;
+    s2.settings.allow_large_dt = true;  // the motion is imposed (Motion::fixed), not integrated
     s2.initialise();
     impose(s2, Vec3(0, u, 0), Vec3::Zero());
     k = 0;

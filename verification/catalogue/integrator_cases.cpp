@@ -21,6 +21,7 @@ std::vector<CaseResult> free_fall(const AnyLaw& law) {
   s.particles.add(Vec3(0, 0, 10.0), 0.01, 2699.0, m, Vec3(0.3, 0, 2.0));
   s.settings.gravity = Vec3(0, 0, -9.81);
   s.settings.dt = 1e-4;
+  s.settings.allow_large_dt = true;  // no contact: the Rayleigh limit does not apply to free flight
   s.initialise();
   const int n = 10000;
   s.run(n);
