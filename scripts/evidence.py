@@ -8,6 +8,7 @@ import glob
 import json
 import os
 import sys
+import tomllib
 
 run = sys.argv[1]
 s = json.load(open(os.path.join(run, "summary.json")))
@@ -30,6 +31,16 @@ for smp in s["samples"]:
     print(f"sample seed {smp['seed']}: {smp['particles']} spheres, bed {1e3 * smp['bed_height_m']:.2f} mm, "
           f"porosity {smp['porosity']:.3f}, gravity {smp['gravity_settling_s']:.2f} s + damped {smp['damped_settling_s']:.2f} s, "
           f"settled {smp['settled']}, {smp['bonds_formed']} bonds")
+# Inertial number I = gamma_dot d / sqrt(P / rho) (GDR MiDi 2004), gamma_dot = v / (bed height under load),
+# d = mean diameter of a radius-uniform distribution, P = N / A: I < 1e-3 is the quasi-static regime.
+cfg = tomllib.load(open(os.path.join(run, "config.toml"), "rb"))
+v = cfg["protocol"]["shear_speed"]
+d = cfg["particles"]["radius_min"] + cfg["particles"]["radius_max"]
+rho = cfg["material"]["density"]
+area = 3.14159265358979 * cfg["geometry"]["box_radius"] ** 2
+print(f"\nshear speed {v * 1e3:.2f} mm/s; inertial number per load: " + ", ".join(
+    f"{l['normal_load_N']:.0f} N: {v / l['bed_height_loaded_m'] * d / (l['normal_load_N'] / area / rho) ** 0.5:.2e}"
+    for l in s["loads"]))
 heights = []
 for f in glob.glob(os.path.join(run, "*", "breaks.csv")) + glob.glob(os.path.join(run, "*", "seed_*", "breaks.csv")):
     for r in csv.DictReader(open(f)):
