@@ -19,6 +19,7 @@ add_library(dem_io
   io/toml_config.cpp
   io/impact_config.cpp
   io/shear_config.cpp
+  io/vtk.cpp
 )
 target_include_directories(dem_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dem_io PUBLIC dem_model tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

@@ -16,8 +16,9 @@ add_executable(verification_tests
   tests/test_history_and_impact.cpp
   tests/test_walls.cpp
   tests/test_guards.cpp
+  tests/test_vtk.cpp
 )
-target_link_libraries(verification_tests PRIVATE dem_verification Catch2::Catch2)
+target_link_libraries(verification_tests PRIVATE dem_verification dem_io Catch2::Catch2)
 
 include(Catch)
 catch_discover_tests(verification_tests PROPERTIES LABELS verification)

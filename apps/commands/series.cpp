@@ -22,6 +22,7 @@
 #include "experiments/shear_box.hpp"
 #include "io/shear_config.hpp"
 #include "io/toml_config.hpp"
+#include "io/vtk.hpp"
 #include "paper_reference.hpp"
 
 namespace fs = std::filesystem;
@@ -204,14 +205,24 @@ int run_series(const SeriesOptions& o) {
       const auto now = clock::now();
       if (std::chrono::duration<double>(now - (*last_print)[job]).count() < 10.0) return;
       (*last_print)[job] = now;
-      std::printf("  [%g N, seed %d] %s %3.0f%%  %.0f steps/s  shear %.1f N  normal %.1f N\n", load, s, p.phase,
-                  100.0 * p.fraction, p.steps_per_s, p.shear_force_N, p.normal_force_N);
+      std::printf("  [%g N, seed %d] %s %3.0f%%  %.0f steps/s  ETA %.0f s  shear %.1f N  normal %.1f N\n", load, s,
+                  p.phase, 100.0 * p.fraction, p.steps_per_s, p.eta_s, p.shear_force_N, p.normal_force_N);
       std::fflush(stdout);
     };
-    results[job] = dem::run_shear_test(samples[s], c, load, progress);
     fs::path folder = dir / load_name(load);
     if (s > 0) folder /= "seed_" + std::to_string(c.seed);
     fs::create_directories(folder);
+    std::vector<std::pair<double, std::string>> frames;
+    auto snapshot = [&](const dem::System& sys, double t) {
+      fs::create_directories(folder / "vtk");
+      const std::string stem = "step_" + std::to_string(frames.size());
+      dem::io::write_particles_vtp((folder / "vtk" / (stem + "_particles.vtp")).string(), sys);
+      dem::io::write_bonds_vtp((folder / "vtk" / (stem + "_bonds.vtp")).string(), sys);
+      dem::io::write_walls_vtp((folder / "vtk" / (stem + "_walls.vtp")).string(), sys);
+      frames.emplace_back(t, "vtk/" + stem + "_particles.vtp");
+      dem::io::write_pvd((folder / "particles.pvd").string(), frames);
+    };
+    results[job] = dem::run_shear_test(samples[s], c, load, progress, snapshot, cfg.vtk_interval);
     dem::io::write_atomic((folder / "timeseries.csv").string(), timeseries_csv(results[job]));
     dem::io::write_atomic((folder / "breaks.csv").string(), breaks_csv(results[job]));
   });

@@ -222,7 +222,8 @@ Sample prepare_sample(const ShearBoxConfig& c) {
   return out;
 }
 
-ShearResult run_shear_test(const Sample& sample, const ShearBoxConfig& c, double load, const ProgressFn& progress) {
+ShearResult run_shear_test(const Sample& sample, const ShearBoxConfig& c, double load, const ProgressFn& progress,
+                           const SnapshotFn& snapshot, double snapshot_interval) {
   validate(c);
   if (!(load > 0.0)) throw std::invalid_argument(bad("protocol.normal_loads", load, "every load must be > 0 [N]"));
   System s = sample.system;
@@ -234,7 +235,7 @@ ShearResult run_shear_test(const Sample& sample, const ShearBoxConfig& c, double
     if (!progress) return;
     const double el = std::chrono::duration<double>(clock::now() - t0).count();
     const Wall& d = s.walls[rig::disk];
-    progress({phase, frac, el > 0 ? steps / el : 0.0,
+    progress({phase, frac, el > 0 ? steps / el : 0.0, frac > 0 ? el * (1.0 - frac) / frac : 0.0,
               -(s.walls[rig::upper_ring].force.x() + s.walls[rig::upper_rim].force.x() + d.force.x()), d.force.z()});
   };
 
@@ -266,11 +267,16 @@ ShearResult run_shear_test(const Sample& sample, const ShearBoxConfig& c, double
   const double x0 = s.walls[rig::upper_ring].origin.x(), z0 = s.walls[rig::disk].origin.z(), t_start = s.time;
   const auto steps = static_cast<std::uint64_t>(std::llround(c.shear_distance / c.shear_speed / c.dt));
   const auto every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(c.record_interval / c.dt)));
+  const auto snap_every =
+      snapshot && snapshot_interval > 0.0
+          ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(snapshot_interval / c.dt)))
+          : 0;
   double normal_sum = 0.0;
   t0 = clock::now();
   for (std::uint64_t k = 0; k <= steps; ++k) {
     if (k > 0) disk.step(s, load);
     normal_sum += s.walls[rig::disk].force.z();
+    if (snap_every && k % snap_every == 0) snapshot(s, s.time - t_start);
     if (k % every == 0) {
       ShearRecord r{};
       const Wall &ur = s.walls[rig::upper_ring], &um = s.walls[rig::upper_rim], &d = s.walls[rig::disk];

@@ -104,12 +104,16 @@ struct Progress {
   const char* phase;
   double fraction;  // of the phase
   double steps_per_s;
+  double eta_s;     // estimated time to the end of the phase
   double shear_force_N, normal_force_N;
 };
 using ProgressFn = std::function<void(const Progress&)>;
+// Called during the shear phase every snapshot_interval seconds with the system and the shear time.
+using SnapshotFn = std::function<void(const System&, double)>;
 
 // Loads a copy of the sample with normal_load_N and shears it.
 ShearResult run_shear_test(const Sample& sample, const ShearBoxConfig& c, double normal_load_N,
-                           const ProgressFn& progress = {});
+                           const ProgressFn& progress = {}, const SnapshotFn& snapshot = {},
+                           double snapshot_interval = 0.0);
 
 }  // namespace dem

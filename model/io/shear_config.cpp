@@ -75,6 +75,9 @@ seeds = 1                 # packings per load: seed, seed + 1, ...
 area = "d64"              # Mohr-Coulomb shear area: "d64" (the stated box) or "d60" (what the paper's Table 3 implies)
 peak_window = 5           # records in the centred moving average that defines the primary peak
 threads = 2               # loads (and seeds) run in parallel
+
+[output]
+vtk_interval = 0.0        # [s] VTK snapshots (particles, bonds, walls; .pvd series) during the shear; 0 = none
 )";
 }
 
@@ -97,7 +100,7 @@ std::string num(double v) {
 }  // namespace
 
 SeriesConfig read_series(const toml::table& root) {
-  require_known_keys(root, "", {"geometry", "particles", "material", "contact", "bonds", "protocol", "series"});
+  require_known_keys(root, "", {"geometry", "particles", "material", "contact", "bonds", "protocol", "series", "output"});
   const toml::table empty;
   SeriesConfig c;
   ShearBoxConfig& b = c.box;
@@ -185,6 +188,10 @@ SeriesConfig read_series(const toml::table& root) {
   if (!(th >= 1 && th <= 64 && th == std::floor(th)))
     throw ConfigError("series.threads = " + num(th) + " is not allowed: a whole number in [1, 64]");
   c.threads = static_cast<int>(th);
+  const auto& out = section(root, "output", {"vtk_interval"}, empty);
+  c.vtk_interval = get_number(out, "output", "vtk_interval", c.vtk_interval);
+  if (!(c.vtk_interval >= 0.0))
+    throw ConfigError("output.vtk_interval = " + num(c.vtk_interval) + " is not allowed: must be >= 0 [s]");
   try {
     validate(b);
   } catch (const std::invalid_argument& e) {
@@ -232,7 +239,7 @@ std::string to_toml(const SeriesConfig& c) {
     << "\ndisk_moves_with_ring = " << bl(b.disk_moves_with_ring) << "\n\n[series]\nnormal_loads = [";
   for (std::size_t k = 0; k < c.normal_loads.size(); ++k) o << (k ? ", " : "") << num(c.normal_loads[k]);
   o << "]\nseeds = " << c.seeds << "\narea = " << s(c.area) << "\npeak_window = " << c.peak_window
-    << "\nthreads = " << c.threads << "\n";
+    << "\nthreads = " << c.threads << "\n\n[output]\nvtk_interval = " << num(c.vtk_interval) << "\n";
   return o.str();
 }
 

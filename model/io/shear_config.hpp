@@ -17,6 +17,7 @@ struct SeriesConfig {
   std::string area = "d64";      // shear area for Mohr-Coulomb: "d64" (stated box) or "d60" (what Table 3 implies)
   int peak_window = 5;           // records in the centred moving average of the peak
   int threads = 2;               // loads run in parallel on this many threads
+  double vtk_interval = 0.0;     // [s] VTK snapshots during the shear (0 = none)
 };
 
 std::string default_shear_toml();
