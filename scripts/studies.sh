@@ -4,6 +4,7 @@
 #   bonds_after_consolidation    bonds formed after the normal load instead of after settling
 #   disk_fixed_in_x              the loading disk does not move with the upper ring
 #   contact_radius_1.3           contact radius 1.3 R (the paper's text) instead of 4/3 R (Table 1)
+#   fill_to_rings                fewer spheres (fill porosity 0.55): the settled bed just fills both rings
 # Usage: bash scripts/studies.sh OUTDIR [SHEARBOX_BINARY]
 set -euo pipefail
 out=${1:?usage: scripts/studies.sh OUTDIR [SHEARBOX_BINARY]}
@@ -19,3 +20,4 @@ run rate_3.32 --set protocol.shear_speed=3.32e-3
 run bonds_after_consolidation --set bonds.stage=after_consolidation
 run disk_fixed_in_x --set protocol.disk_moves_with_ring=false
 run contact_radius_1.3 --set bonds.contact_radius_factor=1.3
+run fill_to_rings --set particles.fill_porosity=0.55
