@@ -4,9 +4,13 @@
 // regenerate with scripts/regenerate_golden.sh.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
+
 #include "csv.hpp"
 #include "experiments/shear_box.hpp"
 #include "io/shear_config.hpp"
+#include "io/state_codec.hpp"
 #include "io/toml_config.hpp"
 
 TEST_CASE("golden shear-box time series", "[regression]") {
@@ -26,4 +30,28 @@ TEST_CASE("golden shear-box time series", "[regression]") {
     CHECK(close(q.dilation_m, golden["dilation_m"][k]));
     CHECK(q.intact_bonds == golden["intact_bonds"][k]);
   }
+
+  // A saved and reloaded sample gives the same bits as the one kept in memory.
+  const std::string file = (std::filesystem::temp_directory_path() / "shearbox_regression.sample").string();
+  dem::io::save_sample(file, s, dem::io::to_toml(cfg));
+  std::string made_with;
+  const dem::Sample reloaded = dem::io::load_sample(file, &made_with);
+  CHECK(made_with == dem::io::to_toml(cfg));
+  const dem::ShearResult again = dem::run_shear_test(reloaded, cfg.box, cfg.normal_loads.at(0));
+  REQUIRE(again.records.size() == r.records.size());
+  std::size_t differing = 0;
+  for (std::size_t k = 0; k < r.records.size(); ++k)
+    differing += again.records[k].shear_force_N != r.records[k].shear_force_N ||
+                 again.records[k].normal_force_N != r.records[k].normal_force_N ||
+                 again.records[k].dilation_m != r.records[k].dilation_m ||
+                 again.records[k].intact_bonds != r.records[k].intact_bonds;
+  CHECK(differing == 0);
+  // A damaged file is refused with a message, not a crash.
+  {
+    std::ifstream in(file, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(file, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
+  }
+  CHECK_THROWS_WITH(dem::io::load_sample(file, nullptr), Catch::Contains("truncated") || Catch::Contains("corrupt"));
+  std::filesystem::remove(file);
 }

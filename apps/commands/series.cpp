@@ -23,6 +23,7 @@
 #include "io/shear_config.hpp"
 #include "io/toml_config.hpp"
 #include "io/vtk.hpp"
+#include "io/state_codec.hpp"
 #include "paper_reference.hpp"
 
 namespace fs = std::filesystem;
@@ -116,8 +117,11 @@ void plot(const fs::path& dir, const std::vector<double>& loads, const dem::anal
     std::cerr << "shearbox: gnuplot failed; see " << script << "\n";
 }
 
+// The part of the resolved configuration that defines a sample (everything before [protocol]).
+std::string sample_part(const std::string& toml) { return toml.substr(0, toml.find("[protocol]")); }
+
 struct SeriesOptions {
-  std::string out, config;
+  std::string out, config, sample;
   std::vector<std::string> sets;
   int seeds = 0;
   bool quiet = false;
@@ -175,10 +179,27 @@ int run_series(const SeriesOptions& o) {
       });
     for (auto& t : th) t.join();
   };
+  if (!o.sample.empty() && nseed != 1) {
+    std::cerr << "shearbox series: --sample reuses one packing; it cannot go with " << nseed << " seeds\n";
+    return 2;
+  }
+  fs::create_directories(dir / "samples");
   pool(nseed, [&](int s) {
     dem::ShearBoxConfig c = cfg.box;
     c.seed = cfg.box.seed + static_cast<unsigned>(s);
-    samples[s] = dem::prepare_sample(c);
+    dem::io::SeriesConfig one = cfg;
+    one.box.seed = c.seed;
+    if (!o.sample.empty()) {
+      std::string made_with;
+      samples[s] = dem::io::load_sample(o.sample, &made_with);
+      if (sample_part(made_with) != sample_part(dem::io::to_toml(one)))
+        throw dem::io::ConfigError("--sample " + o.sample + " was made with a different [geometry], [particles], "
+                                   "[material], [contact] or [bonds] configuration than this run's");
+    } else {
+      samples[s] = dem::prepare_sample(c);
+      dem::io::save_sample((dir / "samples" / ("seed_" + std::to_string(c.seed) + ".sample")).string(), samples[s],
+                           dem::io::to_toml(one));
+    }
     std::lock_guard<std::mutex> l(print);
     const auto& r = samples[s].report;
     std::printf("  sample seed %u: %zu spheres, bed %.2f mm, porosity %.3f, settled %s after %.2f s gravity + %.2f s "
@@ -403,6 +424,8 @@ Runner add_series(CLI::App& app, bool* as_default) {
   sub->add_option("--config", o->config, "TOML configuration (see `shearbox config --dump`)");
   sub->add_option("--set", o->sets, "Override a key, e.g. --set protocol.shear_distance=0.004 (repeatable)");
   sub->add_option("--seeds", o->seeds, "Packings per load (overrides series.seeds)");
+  sub->add_option("--sample", o->sample,
+                  "Reuse a settled, bonded sample saved by an earlier run (RUNDIR/samples/seed_<s>.sample)");
   sub->add_flag("--quiet", o->quiet, "No progress lines");
   return [sub, o, as_default] { return (sub->parsed() || *as_default) ? run_series(*o) : -1; };
 }

@@ -18,6 +18,10 @@
 
 namespace dem {
 
+namespace io {
+struct StateCodec;  // saves and restores a System bit for bit (model/io/state_codec.hpp)
+}
+
 struct Settings {
   double dt = 1e-5;               // time step [s]
   Vec3 gravity = Vec3::Zero();    // [m/s^2]
@@ -87,6 +91,7 @@ class System {
   double max_overlap_ratio() const;
 
  private:
+  friend struct io::StateCodec;
   template <class Law>
   void sphere_contacts(const Law& law);
   template <class Law>

@@ -10,6 +10,10 @@
 
 namespace dem {
 
+namespace io {
+struct StateCodec;
+}
+
 struct Pair {
   std::uint32_t i, j;  // i < j
   friend bool operator==(const Pair&, const Pair&) = default;
@@ -43,6 +47,7 @@ class NeighbourList {
   std::uint64_t builds() const { return builds_; }
 
  private:
+  friend struct io::StateCodec;
   std::vector<Pair> pairs_, previous_;
   Incidence incidence_;
   std::vector<Vec3> x_at_build_;

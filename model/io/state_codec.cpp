@@ -1,0 +1,265 @@
+#include "io/state_codec.hpp"
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <type_traits>
+
+#include "contact/registry.hpp"
+#include "io/shear_config.hpp"
+
+namespace dem::io {
+
+namespace {
+constexpr char magic[] = "SHEARBOX-SAMPLE";
+constexpr std::uint32_t version = 1;
+
+// Types stored as their bytes: trivially copyable ones, and the fixed-size Eigen vector (three doubles,
+// no alignment padding: Vec3 is declared DontAlign) and the plain structs built from it.
+template <class T>
+constexpr bool bitwise = std::is_trivially_copyable_v<T> || std::is_same_v<T, Vec3> || std::is_same_v<T, ContactHistory> ||
+                         std::is_same_v<T, BondBreak>;
+static_assert(sizeof(Vec3) == 3 * sizeof(double));
+
+struct Writer {
+  std::ostringstream o;
+  template <class T>
+  void pod(const T& v) {
+    static_assert(bitwise<T>);
+    o.write(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  template <class T>
+  void vec(const std::vector<T>& v) {
+    static_assert(bitwise<T>);
+    pod<std::uint64_t>(v.size());
+    if (!v.empty()) o.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+  }
+  void str(const std::string& s) {
+    pod<std::uint64_t>(s.size());
+    o.write(s.data(), static_cast<std::streamsize>(s.size()));
+  }
+};
+
+struct Reader {
+  std::string data;
+  std::size_t at = 0;
+  std::string path;
+  void need(std::size_t n) {
+    if (at + n > data.size()) throw std::runtime_error(path + ": truncated or corrupt sample file");
+  }
+  template <class T>
+  T pod() {
+    static_assert(bitwise<T>);
+    need(sizeof(T));
+    T v;
+    std::memcpy(static_cast<void*>(&v), data.data() + at, sizeof(T));
+    at += sizeof(T);
+    return v;
+  }
+  template <class T>
+  std::vector<T> vec() {
+    const auto n = pod<std::uint64_t>();
+    if (n > (data.size() - at) / std::max<std::size_t>(1, sizeof(T))) throw std::runtime_error(path + ": corrupt array size");
+    static_assert(bitwise<T>);
+    std::vector<T> v(n);
+    if (n) std::memcpy(static_cast<void*>(v.data()), data.data() + at, n * sizeof(T));
+    at += n * sizeof(T);
+    return v;
+  }
+  std::string str() {
+    const auto n = pod<std::uint64_t>();
+    need(n);
+    std::string s = data.substr(at, n);
+    at += n;
+    return s;
+  }
+};
+}  // namespace
+
+struct StateCodec {
+  static void write(Writer& w, const System& s) {
+    w.pod(s.settings.dt);
+    w.pod(s.settings.gravity);
+    w.pod(s.settings.skin);
+    w.pod(s.settings.viscous_damping);
+    w.pod(s.settings.particle_contacts);
+    w.pod(s.settings.wall_merge_angle_deg);
+    w.pod(s.settings.guard_interval);
+    w.pod(s.settings.max_overlap_fraction);
+    w.pod(s.settings.allow_large_dt);
+    w.pod(s.time);
+    w.pod(s.steps);
+    w.str(std::string(law_name(s.law)));
+    w.pod(std::visit([](const auto& l) { return l.tensile; }, s.law));
+    const int nm = s.materials.size();
+    w.pod(nm);
+    for (int a = 0; a < nm; ++a) {
+      const Material& m = s.materials.material(a);
+      w.str(m.name);
+      w.pod(m.young_modulus);
+      w.pod(m.poisson_ratio);
+      w.pod(m.density);
+    }
+    for (int a = 0; a < nm; ++a)
+      for (int b = 0; b < nm; ++b) w.pod(s.materials.interaction(a, b));
+    const Particles& p = s.particles;
+    for (const auto* v : {&p.x, &p.v, &p.w, &p.f, &p.t, &p.f_ext, &p.t_ext}) w.vec(*v);
+    for (const auto* v : {&p.radius, &p.contact_radius, &p.mass, &p.inv_mass, &p.inv_inertia}) w.vec(*v);
+    w.vec(p.material);
+    w.vec(p.motion);
+    w.pod<std::uint64_t>(s.walls.size());
+    for (const Wall& wl : s.walls) {
+      w.str(wl.name);
+      w.pod(wl.shape);
+      w.pod(wl.origin);
+      w.pod(wl.axis);
+      w.pod(wl.r_inner);
+      w.pod(wl.r_outer);
+      w.pod(wl.height);
+      w.pod(wl.velocity);
+      w.pod(wl.material);
+      w.pod(wl.force);
+    }
+    const BondStore& b = s.bonds;
+    w.vec(b.pair);
+    for (const auto* v : {&b.radius, &b.area, &b.polar, &b.kn, &b.kt, &b.sigma_c, &b.tau_c, &b.tension, &b.twist}) w.vec(*v);
+    w.vec(b.shear);
+    w.vec(b.bending);
+    w.vec(b.intact);
+    w.vec(b.breaks);
+    const NeighbourList& n = s.neighbours_;
+    w.pod(n.skin);
+    w.vec(n.pairs_);
+    w.vec(n.previous_);
+    w.vec(n.x_at_build_);
+    w.pod(n.builds_);
+    w.vec(s.wall_cand_start_);
+    w.vec(s.wall_cand_);
+    w.vec(s.wall_origin_at_build_);
+    w.vec(s.history_);
+    w.vec(s.pair_f_);
+    w.vec(s.pair_ti_);
+    w.vec(s.pair_tj_);
+    w.vec(s.touching_);
+    w.vec(s.wall_history_);
+    w.vec(s.wall_f_);
+    w.vec(s.wall_touching_);
+    w.pod(s.initialised_);
+  }
+
+  static void read(Reader& r, System& s) {
+    s.settings.dt = r.pod<double>();
+    s.settings.gravity = r.pod<Vec3>();
+    s.settings.skin = r.pod<double>();
+    s.settings.viscous_damping = r.pod<double>();
+    s.settings.particle_contacts = r.pod<bool>();
+    s.settings.wall_merge_angle_deg = r.pod<double>();
+    s.settings.guard_interval = r.pod<std::uint64_t>();
+    s.settings.max_overlap_fraction = r.pod<double>();
+    s.settings.allow_large_dt = r.pod<bool>();
+    s.time = r.pod<double>();
+    s.steps = r.pod<std::uint64_t>();
+    const std::string law = r.str();
+    const auto tensile = r.pod<TensileDamping>();
+    const auto made = make_law(law, tensile);
+    if (!made) throw std::runtime_error(r.path + ": the sample names an unknown contact law '" + law + "'");
+    s.law = *made;
+    const int nm = r.pod<int>();
+    if (nm < 0 || nm > 1000) throw std::runtime_error(r.path + ": corrupt material count");
+    for (int a = 0; a < nm; ++a) {
+      Material m;
+      m.name = r.str();
+      m.young_modulus = r.pod<double>();
+      m.poisson_ratio = r.pod<double>();
+      m.density = r.pod<double>();
+      s.materials.add(m);
+    }
+    for (int a = 0; a < nm; ++a)
+      for (int b = 0; b < nm; ++b) {
+        const auto in = r.pod<Interaction>();
+        if (b >= a) s.materials.set_interaction(a, b, in);
+      }
+    s.materials.finalise();
+    Particles& p = s.particles;
+    for (auto* v : {&p.x, &p.v, &p.w, &p.f, &p.t, &p.f_ext, &p.t_ext}) *v = r.vec<Vec3>();
+    for (auto* v : {&p.radius, &p.contact_radius, &p.mass, &p.inv_mass, &p.inv_inertia}) *v = r.vec<double>();
+    p.material = r.vec<int>();
+    p.motion = r.vec<Motion>();
+    const auto nw = r.pod<std::uint64_t>();
+    if (nw > max_walls) throw std::runtime_error(r.path + ": corrupt wall count");
+    s.walls.resize(nw);
+    for (Wall& wl : s.walls) {
+      wl.name = r.str();
+      wl.shape = r.pod<WallShape>();
+      wl.origin = r.pod<Vec3>();
+      wl.axis = r.pod<Vec3>();
+      wl.r_inner = r.pod<double>();
+      wl.r_outer = r.pod<double>();
+      wl.height = r.pod<double>();
+      wl.velocity = r.pod<Vec3>();
+      wl.material = r.pod<int>();
+      wl.force = r.pod<Vec3>();
+    }
+    BondStore& b = s.bonds;
+    b.pair = r.vec<Pair>();
+    for (auto* v : {&b.radius, &b.area, &b.polar, &b.kn, &b.kt, &b.sigma_c, &b.tau_c, &b.tension, &b.twist}) *v = r.vec<double>();
+    b.shear = r.vec<Vec3>();
+    b.bending = r.vec<Vec3>();
+    b.intact = r.vec<std::uint8_t>();
+    b.breaks = r.vec<BondBreak>();
+    b.incidence.build(b.pair, p.size());
+    NeighbourList& n = s.neighbours_;
+    n.skin = r.pod<double>();
+    n.pairs_ = r.vec<Pair>();
+    n.previous_ = r.vec<Pair>();
+    n.x_at_build_ = r.vec<Vec3>();
+    n.builds_ = r.pod<std::uint64_t>();
+    n.incidence_.build(n.pairs_, p.size());
+    s.wall_cand_start_ = r.vec<std::uint32_t>();
+    s.wall_cand_ = r.vec<std::uint32_t>();
+    s.wall_origin_at_build_ = r.vec<Vec3>();
+    s.history_ = r.vec<ContactHistory>();
+    s.pair_f_ = r.vec<Vec3>();
+    s.pair_ti_ = r.vec<Vec3>();
+    s.pair_tj_ = r.vec<Vec3>();
+    s.touching_ = r.vec<std::uint8_t>();
+    s.wall_history_ = r.vec<ContactHistory>();
+    s.wall_f_ = r.vec<Vec3>();
+    s.wall_touching_ = r.vec<std::uint8_t>();
+    s.initialised_ = r.pod<bool>();
+  }
+};
+
+void save_sample(const std::string& path, const Sample& sample, const std::string& config_text) {
+  Writer w;
+  w.o.write(magic, sizeof magic);
+  w.pod(version);
+  w.str(config_text);
+  w.pod(sample.report);
+  StateCodec::write(w, sample.system);
+  write_atomic(path, w.o.str());
+}
+
+Sample load_sample(const std::string& path, std::string* config_text) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read the sample file " + path);
+  Reader r;
+  r.path = path;
+  r.data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  r.need(sizeof magic);
+  if (std::memcmp(r.data.data(), magic, sizeof magic) != 0) throw std::runtime_error(path + " is not a shearbox sample file");
+  r.at = sizeof magic;
+  if (const auto v = r.pod<std::uint32_t>(); v != version)
+    throw std::runtime_error(path + ": sample file version " + std::to_string(v) + ", this build reads version " +
+                             std::to_string(version));
+  Sample s;
+  const std::string cfg = r.str();
+  if (config_text) *config_text = cfg;
+  s.report = r.pod<SampleReport>();
+  StateCodec::read(r, s.system);
+  if (r.at != r.data.size()) throw std::runtime_error(path + ": trailing bytes after the sample");
+  return s;
+}
+
+}  // namespace dem::io
