@@ -5,5 +5,5 @@ target_link_libraries(dem_benchmarks PRIVATE dem_model benchmark::benchmark benc
 set_target_properties(dem_benchmarks PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # The smoke run: every kernel and the small whole-step workloads once, briefly; no timing is asserted.
 add_test(NAME benchmarks.smoke
-  COMMAND dem_benchmarks --benchmark_filter=^BM_(Contact|Bond|Neighbour|DenseStep/1000/) --benchmark_min_time=0.01)
+  COMMAND dem_benchmarks "--benchmark_filter=^BM_(Contact|Bond|Neighbour|DenseStep/1000/)" --benchmark_min_time=0.01)
 set_tests_properties(benchmarks.smoke PROPERTIES LABELS benchmark-smoke)
