@@ -236,7 +236,9 @@ ShearResult run_shear_test(const Sample& sample, const ShearBoxConfig& c, double
     const double el = std::chrono::duration<double>(clock::now() - t0).count();
     const Wall& d = s.walls[rig::disk];
     progress({phase, frac, el > 0 ? steps / el : 0.0, frac > 0 ? el * (1.0 - frac) / frac : 0.0,
-              -(s.walls[rig::upper_ring].force.x() + s.walls[rig::upper_rim].force.x() + d.force.x()), d.force.z()});
+              -(s.walls[rig::upper_ring].force.x() + s.walls[rig::upper_rim].force.x() +
+                (c.disk_moves_with_ring ? d.force.x() : 0.0)),
+              d.force.z()});
   };
 
   // Load: lower the disk to just above the bed, ramp the force, hold.
@@ -285,9 +287,11 @@ ShearResult run_shear_test(const Sample& sample, const ShearBoxConfig& c, double
       r.force_ring_N = -ur.force.x();
       r.force_rim_N = -um.force.x();
       r.force_disk_N = -d.force.x();
-      r.shear_force_N = r.force_ring_N + r.force_rim_N + r.force_disk_N;
-      r.fixed_part_force_N =
-          s.walls[rig::lower_ring].force.x() + s.walls[rig::lower_rim].force.x() + s.walls[rig::base].force.x();
+      // The moving part is what the actuator drives: the upper ring and its rim, and the disk when it
+      // moves with them; a disk held in x belongs to the load frame, with the fixed part.
+      r.shear_force_N = r.force_ring_N + r.force_rim_N + (c.disk_moves_with_ring ? r.force_disk_N : 0.0);
+      r.fixed_part_force_N = s.walls[rig::lower_ring].force.x() + s.walls[rig::lower_rim].force.x() +
+                             s.walls[rig::base].force.x() + (c.disk_moves_with_ring ? 0.0 : d.force.x());
       r.normal_force_N = d.force.z();
       r.disk_height_m = d.origin.z();
       r.dilation_m = d.origin.z() - z0;
