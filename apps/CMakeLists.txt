@@ -11,7 +11,21 @@ set_tests_properties(cli.impact_defaults PROPERTIES
   PASS_REGULAR_EXPRESSION "\"contact_duration_s\".*\"max_normal_force_N\".*\"rebound_angle_deg\".*\"restitution_normal\".*\"restitution_tangential\".*\"steps_per_contact\"")
 add_test(NAME cli.impact_config_file COMMAND shearbox impact --config ${CMAKE_CURRENT_SOURCE_DIR}/tests/impact_wall.toml)
 set_tests_properties(cli.impact_config_file PROPERTIES PASS_REGULAR_EXPRESSION "\"target\": \"wall\"")
-foreach(bad
+# add_rejection_tests(COMMAND PREFIX "name|key=value|pattern" ...): `shearbox COMMAND --set key=value`
+# must exit non-zero with `pattern` in its message.
+function(add_rejection_tests command prefix)
+  foreach(bad IN LISTS ARGN)
+    string(REPLACE "|" ";" parts "${bad}")
+    list(GET parts 0 name)
+    list(GET parts 1 set)
+    list(GET parts 2 pattern)
+    add_test(NAME cli.${prefix}_${name}
+      COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -DCOMMAND=${command} -DSET=${set}
+              -DPATTERN=${pattern} -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/expect_rejection.cmake)
+  endforeach()
+endfunction()
+
+add_rejection_tests(impact impact_message
     "radius|impact.body1.radius=-0.01|impact.body1.radius"
     "density|impact.body1.density=0|impact.body1.density"
     "restitution|impact.contact.restitution=1.5|impact.contact.restitution"
@@ -20,21 +34,12 @@ foreach(bad
     "dt|impact.dt=1e-4|Rayleigh"
     "unknown_key|impact.body1.colour=1|unknown key"
     "law|impact.contact.law=nope|allowed: hertz_mindlin")
-  string(REPLACE "|" ";" parts "${bad}")
-  list(GET parts 0 name)
-  list(GET parts 1 set)
-  list(GET parts 2 pattern)
-  # A rejection must exit non-zero and name what is wrong.
-  add_test(NAME cli.impact_message_${name}
-    COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -DSET=${set} -DPATTERN=${pattern}
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/expect_rejection.cmake)
-endforeach()
 # The shear-box configuration: errors before any long computation (shearbox check validates only).
 add_test(NAME cli.check_defaults COMMAND shearbox check)
 set_tests_properties(cli.check_defaults PROPERTIES PASS_REGULAR_EXPRESSION "dt / T_R +0.059")
 add_test(NAME cli.config_dump_roundtrip
   COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/config_roundtrip.cmake)
-foreach(bad
+add_rejection_tests(check check_rejects
     "box_too_small|particles.radius_max=0.02|particles.radius_max"
     "shear_beyond_rims|protocol.shear_distance=0.015|rim_width"
     "load_too_big|series.normal_loads=[200,400,60000]|more than the disk can apply"
@@ -43,14 +48,6 @@ foreach(bad
     "dt_too_large|protocol.dt=1e-4|Rayleigh"
     "bad_stage|bonds.stage=before|after_settling"
     "negative_load|series.normal_loads=[-200]|series.normal_loads")
-  string(REPLACE "|" ";" parts "${bad}")
-  list(GET parts 0 name)
-  list(GET parts 1 set)
-  list(GET parts 2 pattern)
-  add_test(NAME cli.check_rejects_${name}
-    COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -DCOMMAND=check -DSET=${set} -DPATTERN=${pattern}
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/expect_rejection.cmake)
-endforeach()
 add_test(NAME cli.unknown_option COMMAND shearbox verify --no-such-option)
 set_tests_properties(cli.unknown_option PROPERTIES WILL_FAIL TRUE)
 get_property(cli_tests DIRECTORY PROPERTY TESTS)

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "csv.hpp"
+#include "records.hpp"
 #include "experiments/shear_box.hpp"
 #include "io/shear_config.hpp"
 #include "io/state_codec.hpp"
@@ -39,13 +40,7 @@ TEST_CASE("golden shear-box time series", "[regression]") {
   CHECK(made_with == dem::io::to_toml(cfg));
   const dem::ShearResult again = dem::run_shear_test(reloaded, cfg.box, cfg.normal_loads.at(0));
   REQUIRE(again.records.size() == r.records.size());
-  std::size_t differing = 0;
-  for (std::size_t k = 0; k < r.records.size(); ++k)
-    differing += again.records[k].shear_force_N != r.records[k].shear_force_N ||
-                 again.records[k].normal_force_N != r.records[k].normal_force_N ||
-                 again.records[k].dilation_m != r.records[k].dilation_m ||
-                 again.records[k].intact_bonds != r.records[k].intact_bonds;
-  CHECK(differing == 0);
+  CHECK(validation::records_differing(again, r) == 0);
   // A damaged file is refused with a message, not a crash.
   {
     std::ifstream in(file, std::ios::binary);

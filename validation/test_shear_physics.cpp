@@ -5,6 +5,7 @@
 
 #include "core/parallel.hpp"
 #include "experiments/shear_box.hpp"
+#include "records.hpp"
 
 using namespace dem;
 
@@ -82,12 +83,6 @@ TEST_CASE("shear box: the same seed gives bit-identical results with 1 and 2 thr
   CHECK(s1.bed_height_m == s2.bed_height_m);
   CHECK(s1.bonds_formed == s2.bonds_formed);
   REQUIRE(r1.records.size() == r2.records.size());
-  std::size_t differing = 0;
-  for (std::size_t k = 0; k < r1.records.size(); ++k)
-    differing += r1.records[k].shear_force_N != r2.records[k].shear_force_N ||
-                 r1.records[k].normal_force_N != r2.records[k].normal_force_N ||
-                 r1.records[k].dilation_m != r2.records[k].dilation_m ||
-                 r1.records[k].intact_bonds != r2.records[k].intact_bonds;
-  CHECK(differing == 0);
+  CHECK(validation::records_differing(r1, r2) == 0);
   CHECK(s1.particles > 100);
 }
