@@ -11,3 +11,11 @@ target_compile_definitions(validation_tests PRIVATE SHEARBOX_DATA_DIR="${PROJECT
 include(Catch)
 catch_discover_tests(validation_tests TEST_SPEC "[validation]" PROPERTIES LABELS validation)
 catch_discover_tests(validation_tests TEST_SPEC "[regression]" PROPERTIES LABELS regression)
+
+# Reliability (issue 8): SIGKILL at a random moment (the seed is logged), SIGINT, then --resume:
+# outputs bit-identical to an uninterrupted run, finished tests never recomputed.
+add_test(NAME "series: killed or interrupted and resumed gives bit-identical results"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/kill_and_resume.sh $<TARGET_FILE:shearbox>
+                 ${PROJECT_SOURCE_DIR}/data/golden/small.toml ${CMAKE_CURRENT_BINARY_DIR}/kill_and_resume)
+set_tests_properties("series: killed or interrupted and resumed gives bit-identical results" PROPERTIES
+                     LABELS "validation;reliability" TIMEOUT 600)

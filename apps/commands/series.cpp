@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -121,18 +122,37 @@ void plot(const fs::path& dir, const std::vector<double>& loads, const dem::anal
 std::string sample_part(const std::string& toml) { return toml.substr(0, toml.find("[protocol]")); }
 
 struct SeriesOptions {
-  std::string out, config, sample;
+  std::string out, config, sample, resume;
   std::vector<std::string> sets;
   int seeds = 0;
+  double checkpoint_every = 60.0;  // [s] of wall time between checkpoints of each running test
   bool quiet = false;
 };
+
+// SIGINT / SIGTERM ask every running test to write its checkpoint and stop (a lock-free atomic is
+// safe to set from a signal handler).
+std::atomic<bool> stop_requested{false};
+extern "C" void request_stop(int) { stop_requested.store(true); }
+
+// Each test's checkpoint: written every checkpoint_every seconds and when it finishes (phase done),
+// so that --resume continues a running test and never recomputes a finished one.
+const char* checkpoint_file = "checkpoint.state";
 
 int run_series(const SeriesOptions& o) {
   using clock = std::chrono::steady_clock;
   const auto t_start = clock::now();
   dem::io::SeriesConfig cfg;
+  const bool resume = !o.resume.empty();
   try {
-    cfg = load_config(o.config, o.sets);
+    if (resume && (!o.config.empty() || !o.sets.empty() || o.seeds > 0 || !o.sample.empty() || !o.out.empty()))
+      throw dem::io::ConfigError("--resume " + o.resume + " continues that run with its own config.toml; it cannot go "
+                                 "with --config, --set, --seeds, --sample or --out");
+    if (resume && !fs::exists(fs::path(o.resume) / "config.toml"))
+      throw dem::io::ConfigError("--resume " + o.resume + ": no config.toml there; is it a run folder of shearbox series?");
+    if (!(o.checkpoint_every > 0.0))
+      throw dem::io::ConfigError("--checkpoint-every " + std::to_string(o.checkpoint_every) +
+                                 " is not allowed: a positive number of seconds");
+    cfg = load_config(resume ? (fs::path(o.resume) / "config.toml").string() : o.config, o.sets);
     if (o.seeds > 0) {
       if (o.seeds > 100) throw dem::io::ConfigError("--seeds " + std::to_string(o.seeds) + " is not allowed: 1 ... 100");
       cfg.seeds = o.seeds;
@@ -141,7 +161,7 @@ int run_series(const SeriesOptions& o) {
     std::cerr << "shearbox series: " << e.what() << "\n";
     return 2;
   }
-  fs::path dir = o.out;
+  fs::path dir = resume ? o.resume : o.out;
   if (dir.empty()) {
     char stamp[32];
     const std::time_t now = std::time(nullptr);
@@ -149,10 +169,13 @@ int run_series(const SeriesOptions& o) {
     dir = fs::path("runs") / stamp;
   }
   fs::create_directories(dir);
-  dem::io::write_atomic((dir / "config.toml").string(), dem::io::to_toml(cfg));
+  if (!resume) dem::io::write_atomic((dir / "config.toml").string(), dem::io::to_toml(cfg));
   std::cout << "shearbox: direct shear series, loads";
   for (double L : cfg.normal_loads) std::cout << " " << L;
-  std::cout << " N, " << cfg.seeds << " packing(s), output in " << dir.string() << "\n";
+  std::cout << " N, " << cfg.seeds << " packing(s), output in " << dir.string() << (resume ? " (resumed)" : "") << "\n";
+  stop_requested.store(false);
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
 
   const int nseed = cfg.seeds, nload = static_cast<int>(cfg.normal_loads.size());
   const int workers = std::max(1, cfg.threads);
@@ -162,6 +185,7 @@ int run_series(const SeriesOptions& o) {
   // Phase 1: one settled sample per seed (in parallel over seeds).
   std::vector<dem::Sample> samples(nseed);
   std::vector<std::string> errors;
+  std::atomic<bool> interrupted{false};
   auto pool = [&](int jobs, const std::function<void(int)>& job) {
     std::atomic<int> next{0};
     std::vector<std::thread> th;
@@ -171,6 +195,8 @@ int run_series(const SeriesOptions& o) {
         for (int k = next++; k < jobs; k = next++) {
           try {
             job(k);
+          } catch (const dem::Interrupted&) {
+            interrupted = true;
           } catch (const std::exception& e) {
             std::lock_guard<std::mutex> l(print);
             errors.push_back(e.what());
@@ -178,6 +204,18 @@ int run_series(const SeriesOptions& o) {
         }
       });
     for (auto& t : th) t.join();
+  };
+  auto stopped = [&] {
+    if (!errors.empty()) {
+      std::cerr << "shearbox series: " << errors.front() << "\n";
+      return 1;
+    }
+    if (interrupted) {
+      std::cerr << "shearbox series: interrupted; every running test wrote its checkpoint. Continue with\n"
+                << "  shearbox series --resume " << dir.string() << "\n";
+      return 130;
+    }
+    return 0;
   };
   if (!o.sample.empty() && nseed != 1) {
     std::cerr << "shearbox series: --sample reuses one packing; it cannot go with " << nseed << " seeds\n";
@@ -189,29 +227,27 @@ int run_series(const SeriesOptions& o) {
     c.seed = cfg.box.seed + static_cast<unsigned>(s);
     dem::io::SeriesConfig one = cfg;
     one.box.seed = c.seed;
-    if (!o.sample.empty()) {
+    const fs::path saved = dir / "samples" / ("seed_" + std::to_string(c.seed) + ".sample");
+    const std::string reuse = !o.sample.empty() ? o.sample : (resume && fs::exists(saved) ? saved.string() : "");
+    if (!reuse.empty()) {
       std::string made_with;
-      samples[s] = dem::io::load_sample(o.sample, &made_with);
+      samples[s] = dem::io::load_sample(reuse, &made_with);
       if (sample_part(made_with) != sample_part(dem::io::to_toml(one)))
-        throw dem::io::ConfigError("--sample " + o.sample + " was made with a different [geometry], [particles], "
+        throw dem::io::ConfigError("--sample " + reuse + " was made with a different [geometry], [particles], "
                                    "[material], [contact] or [bonds] configuration than this run's");
     } else {
-      samples[s] = dem::prepare_sample(c);
-      dem::io::save_sample((dir / "samples" / ("seed_" + std::to_string(c.seed) + ".sample")).string(), samples[s],
-                           dem::io::to_toml(one));
+      samples[s] = dem::prepare_sample(c, &stop_requested);
+      dem::io::save_sample(saved.string(), samples[s], dem::io::to_toml(one));
     }
     std::lock_guard<std::mutex> l(print);
     const auto& r = samples[s].report;
-    std::printf("  sample seed %u: %zu spheres, bed %.2f mm, porosity %.3f, settled %s after %.2f s gravity + %.2f s "
+    std::printf("  sample seed %u%s: %zu spheres, bed %.2f mm, porosity %.3f, settled %s after %.2f s gravity + %.2f s "
                 "damped (max speed %.1e m/s), %zu bonds\n",
-                c.seed, r.particles, r.bed_height_m * 1e3, r.porosity, r.settled ? "yes" : "NO", r.settle_time_s,
-                r.damped_time_s, r.final_max_speed, r.bonds_formed);
+                c.seed, reuse.empty() ? "" : " (reused)", r.particles, r.bed_height_m * 1e3, r.porosity,
+                r.settled ? "yes" : "NO", r.settle_time_s, r.damped_time_s, r.final_max_speed, r.bonds_formed);
     std::fflush(stdout);
   });
-  if (!errors.empty()) {
-    std::cerr << "shearbox series: " << errors.front() << "\n";
-    return 1;
-  }
+  if (const int code = stopped()) return code;
 
   // Phase 2: every (seed, load) test; each writes its own folder as soon as it finishes.
   std::vector<dem::ShearResult> results(nseed * nload);
@@ -219,8 +255,31 @@ int run_series(const SeriesOptions& o) {
     const int s = job / nload, l = job % nload;
     dem::ShearBoxConfig c = cfg.box;
     c.seed = cfg.box.seed + static_cast<unsigned>(s);
+    dem::io::SeriesConfig one = cfg;
+    one.box.seed = c.seed;
+    const std::string config_text = dem::io::to_toml(one);
     const double load = cfg.normal_loads[l];
-    auto progress = [&, job, load, s](const dem::Progress& p) {
+    fs::path folder = dir / load_name(load);
+    if (s > 0) folder /= "seed_" + std::to_string(c.seed);
+    fs::create_directories(folder);
+    const fs::path ckpt = folder / checkpoint_file;
+
+    dem::ShearTestState st;
+    if (resume && fs::exists(ckpt)) {
+      std::string made_with;
+      st = dem::io::load_shear_state(ckpt.string(), &made_with);
+      if (made_with != config_text || st.normal_load_N != load)
+        throw dem::io::ConfigError(ckpt.string() + " was written by a run with another configuration or load");
+      std::lock_guard<std::mutex> lk(print);
+      std::printf("  [%g N, seed %d] %s\n", load, s,
+                  st.phase == dem::ShearTestState::Phase::done ? "finished before; not recomputed"
+                                                               : "resumed from its checkpoint");
+    } else {
+      st = dem::start_shear_test(samples[s], c, load);
+    }
+
+    dem::ShearHooks hooks;
+    hooks.progress = [&, job, load, s](const dem::Progress& p) {
       if (o.quiet) return;
       std::lock_guard<std::mutex> lk(print);
       const auto now = clock::now();
@@ -230,11 +289,15 @@ int run_series(const SeriesOptions& o) {
                   p.phase, 100.0 * p.fraction, p.steps_per_s, p.eta_s, p.shear_force_N, p.normal_force_N);
       std::fflush(stdout);
     };
-    fs::path folder = dir / load_name(load);
-    if (s > 0) folder /= "seed_" + std::to_string(c.seed);
-    fs::create_directories(folder);
+    // VTK frames: numbered by shear step, so a resumed run continues the numbering.
+    const auto snap_every = cfg.vtk_interval > 0.0
+                                ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(cfg.vtk_interval / c.dt)))
+                                : 1;
     std::vector<std::pair<double, std::string>> frames;
-    auto snapshot = [&](const dem::System& sys, double t) {
+    if (st.phase == dem::ShearTestState::Phase::shear)
+      for (std::uint64_t m = 0; m * snap_every < st.step; ++m)
+        frames.emplace_back(double(m * snap_every) * c.dt, "vtk/step_" + std::to_string(m) + "_particles.vtp");
+    hooks.snapshot = [&](const dem::System& sys, double t) {
       fs::create_directories(folder / "vtk");
       const std::string stem = "step_" + std::to_string(frames.size());
       dem::io::write_particles_vtp((folder / "vtk" / (stem + "_particles.vtp")).string(), sys);
@@ -243,14 +306,37 @@ int run_series(const SeriesOptions& o) {
       frames.emplace_back(t, "vtk/" + stem + "_particles.vtp");
       dem::io::write_pvd((folder / "particles.pvd").string(), frames);
     };
-    results[job] = dem::run_shear_test(samples[s], c, load, progress, snapshot, cfg.vtk_interval);
+    hooks.snapshot_interval = cfg.vtk_interval;
+    auto next_checkpoint = clock::now() + std::chrono::duration_cast<clock::duration>(
+                                              std::chrono::duration<double>(o.checkpoint_every));
+    std::uint64_t calls = 0;
+    hooks.checkpoint_due = [&] {
+      if (++calls % 256 != 0 || clock::now() < next_checkpoint) return false;
+      next_checkpoint = clock::now() + std::chrono::duration_cast<clock::duration>(
+                                           std::chrono::duration<double>(o.checkpoint_every));
+      return true;
+    };
+    hooks.checkpoint = [&](const dem::ShearTestState& state) {
+      dem::io::save_shear_state(ckpt.string(), state, config_text);
+    };
+    hooks.stop = &stop_requested;
+    try {
+      if (st.phase != dem::ShearTestState::Phase::done) {
+        dem::continue_shear_test(st, c, hooks);
+        dem::io::save_shear_state(ckpt.string(), st, config_text);
+      }
+    } catch (const dem::SimulationError& e) {
+      // Keep what was computed: the records up to the stop, and the reason beside them.
+      dem::io::write_atomic((folder / "timeseries.csv").string(), timeseries_csv(st.result));
+      dem::io::write_atomic((folder / "error.txt").string(), std::string(e.what()) + "\n");
+      throw;
+    }
+    results[job] = st.result;
     dem::io::write_atomic((folder / "timeseries.csv").string(), timeseries_csv(results[job]));
     dem::io::write_atomic((folder / "breaks.csv").string(), breaks_csv(results[job]));
+    if (fs::exists(folder / "error.txt")) fs::remove(folder / "error.txt");
   });
-  if (!errors.empty()) {
-    std::cerr << "shearbox series: " << errors.front() << "\n";
-    return 1;
-  }
+  if (const int code = stopped()) return code;
 
   // Analysis: peaks per load (primary: the moving-average peak), Mohr-Coulomb per seed and on the means.
   const double area = dem::io::shear_area(cfg);
@@ -426,6 +512,11 @@ Runner add_series(CLI::App& app, bool* as_default) {
   sub->add_option("--seeds", o->seeds, "Packings per load (overrides series.seeds)");
   sub->add_option("--sample", o->sample,
                   "Reuse a settled, bonded sample saved by an earlier run (RUNDIR/samples/seed_<s>.sample)");
+  sub->add_option("--resume", o->resume,
+                  "Continue the run in this folder (its config.toml): finished tests are kept, running ones "
+                  "continue from their checkpoints, bit for bit");
+  sub->add_option("--checkpoint-every", o->checkpoint_every,
+                  "Seconds of wall time between the checkpoints of each running test (default 60)");
   sub->add_flag("--quiet", o->quiet, "No progress lines");
   return [sub, o, as_default] { return (sub->parsed() || *as_default) ? run_series(*o) : -1; };
 }

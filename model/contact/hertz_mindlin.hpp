@@ -20,6 +20,10 @@ namespace hertz {
 inline double normal_elastic(double Estar, double Rstar, double overlap) {
   return 4.0 / 3.0 * Estar * std::sqrt(Rstar) * overlap * std::sqrt(overlap);
 }
+// Strain energy stored by the Hertz normal force: int_0^delta F dd = 8/15 E* sqrt(R*) delta^{5/2}.
+inline double normal_energy(double Estar, double Rstar, double overlap) {
+  return 8.0 / 15.0 * Estar * std::sqrt(Rstar) * overlap * overlap * std::sqrt(overlap);
+}
 inline double normal_stiffness(double Estar, double Rstar, double overlap) {
   return 2.0 * Estar * std::sqrt(Rstar * overlap);
 }

@@ -131,7 +131,7 @@ void validate(const ShearBoxConfig& c) {
   }
 }
 
-Sample prepare_sample(const ShearBoxConfig& c) {
+Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop) {
   validate(c);
   Sample out;
   System& s = out.system;
@@ -191,8 +191,12 @@ Sample prepare_sample(const ShearBoxConfig& c) {
   // after a first 0.05 s so the fill has started to fall).
   SampleReport& rep = out.report;
   const auto chunk = 100;
-  while (s.time < c.settle_time_max) {
+  auto run_chunk = [&] {
+    if (stop && stop->load(std::memory_order_relaxed)) throw Interrupted("sample preparation stopped on request");
     s.run(chunk);
+  };
+  while (s.time < c.settle_time_max) {
+    run_chunk();
     if (s.time > 0.05 && max_speed(s.particles) < c.settle_speed) {
       rep.settled_by_gravity = rep.settled = true;
       break;
@@ -204,7 +208,7 @@ Sample prepare_sample(const ShearBoxConfig& c) {
     s.settings.viscous_damping = c.settle_damping;
     const double t0 = s.time;
     while (s.time - t0 < c.settle_damping_time_max) {
-      s.run(chunk);
+      run_chunk();
       if (max_speed(s.particles) < c.settle_speed) {
         rep.settled = true;
         break;
@@ -222,68 +226,95 @@ Sample prepare_sample(const ShearBoxConfig& c) {
   return out;
 }
 
-ShearResult run_shear_test(const Sample& sample, const ShearBoxConfig& c, double load, const ProgressFn& progress,
-                           const SnapshotFn& snapshot, double snapshot_interval) {
+ShearTestState start_shear_test(const Sample& sample, const ShearBoxConfig& c, double load) {
   validate(c);
   if (!(load > 0.0)) throw std::invalid_argument(bad("protocol.normal_loads", load, "every load must be > 0 [N]"));
-  System s = sample.system;
-  ShearResult res;
-  res.normal_load_N = load;
-  Disk disk{c.disk_mass};
+  ShearTestState st;
+  st.system = sample.system;
+  st.normal_load_N = load;
+  st.result.normal_load_N = load;
+  // The disk is lowered to just above the bed; the load ramp starts from there.
+  st.system.walls[rig::disk].origin.z() = bed_top(st.system.particles) + 1e-4;
+  return st;
+}
+
+void continue_shear_test(ShearTestState& st, const ShearBoxConfig& c, const ShearHooks& hooks) {
+  validate(c);
+  System& s = st.system;
+  ShearResult& res = st.result;
+  const double load = st.normal_load_N;
+  Disk disk{c.disk_mass, st.disk_vz};
   using clock = std::chrono::steady_clock;
   auto report = [&](const char* phase, double frac, clock::time_point t0, std::uint64_t steps) {
-    if (!progress) return;
+    if (!hooks.progress) return;
     const double el = std::chrono::duration<double>(clock::now() - t0).count();
     const Wall& d = s.walls[rig::disk];
-    progress({phase, frac, el > 0 ? steps / el : 0.0, frac > 0 ? el * (1.0 - frac) / frac : 0.0,
-              -(s.walls[rig::upper_ring].force.x() + s.walls[rig::upper_rim].force.x() +
-                (c.disk_moves_with_ring ? d.force.x() : 0.0)),
-              d.force.z()});
+    hooks.progress({phase, frac, el > 0 ? steps / el : 0.0, frac > 0 ? el * (1.0 - frac) / frac : 0.0,
+                    -(s.walls[rig::upper_ring].force.x() + s.walls[rig::upper_rim].force.x() +
+                      (c.disk_moves_with_ring ? d.force.x() : 0.0)),
+                    d.force.z()});
+  };
+  // Between steps the state is consistent: a checkpoint or a requested stop happens only there.
+  auto pause_point = [&](std::uint64_t k) {
+    const bool stop = hooks.stop && hooks.stop->load(std::memory_order_relaxed);
+    if (!stop && !(hooks.checkpoint_due && hooks.checkpoint_due())) return;
+    st.step = k;
+    st.disk_vz = disk.vz;
+    if (hooks.checkpoint) hooks.checkpoint(st);
+    if (stop) throw Interrupted("stopped on request at step " + std::to_string(s.steps) + " (checkpoint written)");
   };
 
-  // Load: lower the disk to just above the bed, ramp the force, hold.
-  s.walls[rig::disk].origin.z() = bed_top(s.particles) + 1e-4;
+  // Load: ramp the force on the disk, then hold it.
   const auto ramp = static_cast<std::uint64_t>(c.load_ramp_time / c.dt);
   const auto hold = static_cast<std::uint64_t>(c.load_hold_time / c.dt);
   auto t0 = clock::now();
-  for (std::uint64_t k = 0; k < ramp + hold; ++k) {
-    disk.step(s, load * std::min(1.0, double(k + 1) / double(std::max<std::uint64_t>(ramp, 1))));
-    if (k % 2000 == 0) report("load", double(k) / double(ramp + hold), t0, k);
+  if (st.phase == ShearTestState::Phase::load) {
+    for (std::uint64_t k = st.step; k < ramp + hold; ++k) {
+      pause_point(k);
+      disk.step(s, load * std::min(1.0, double(k + 1) / double(std::max<std::uint64_t>(ramp, 1))));
+      if (k % 2000 == 0) report("load", double(k) / double(ramp + hold), t0, k - st.step);
+    }
+    if (c.bonds_enabled && c.bond_stage == "after_consolidation")
+      res.bonds_formed_at_load = form_bonds(s.bonds, s.particles, c.bond);
+    res.bed_height_loaded_m = s.walls[rig::disk].origin.z();
+    res.bonds_at_shear_start = s.bonds.intact_count();
+    for (std::size_t k = 0; k < s.bonds.size(); ++k) {
+      const auto [i, j] = s.bonds.pair[k];
+      if (s.bonds.intact[k] && (s.particles.x[i].z() - c.ring_height) * (s.particles.x[j].z() - c.ring_height) < 0.0)
+        ++res.bonds_crossing_plane;
+    }
+    st.breaks_before = s.bonds.breaks.size();
+    // Shear: the upper ring, its rim and (by default) the disk move along +x at constant speed.
+    const Vec3 vs(c.shear_speed, 0, 0);
+    s.walls[rig::upper_ring].velocity = vs;
+    s.walls[rig::upper_rim].velocity = vs;
+    if (c.disk_moves_with_ring) s.walls[rig::disk].velocity.x() = c.shear_speed;
+    st.x0 = s.walls[rig::upper_ring].origin.x();
+    st.z0 = s.walls[rig::disk].origin.z();
+    st.t_start = s.time;
+    st.phase = ShearTestState::Phase::shear;
+    st.step = 0;
   }
-  if (c.bonds_enabled && c.bond_stage == "after_consolidation")
-    res.bonds_formed_at_load = form_bonds(s.bonds, s.particles, c.bond);
-  res.bed_height_loaded_m = s.walls[rig::disk].origin.z();
-  res.bonds_at_shear_start = s.bonds.intact_count();
-  for (std::size_t k = 0; k < s.bonds.size(); ++k) {
-    const auto [i, j] = s.bonds.pair[k];
-    if (s.bonds.intact[k] && (s.particles.x[i].z() - c.ring_height) * (s.particles.x[j].z() - c.ring_height) < 0.0)
-      ++res.bonds_crossing_plane;
-  }
-  const std::size_t breaks_before = s.bonds.breaks.size();
+  if (st.phase != ShearTestState::Phase::shear) return;
 
-  // Shear: the upper ring, its rim and (by default) the disk move along +x at constant speed.
-  const Vec3 vs(c.shear_speed, 0, 0);
-  s.walls[rig::upper_ring].velocity = vs;
-  s.walls[rig::upper_rim].velocity = vs;
-  if (c.disk_moves_with_ring) s.walls[rig::disk].velocity.x() = c.shear_speed;
-  const double x0 = s.walls[rig::upper_ring].origin.x(), z0 = s.walls[rig::disk].origin.z(), t_start = s.time;
   const auto steps = static_cast<std::uint64_t>(std::llround(c.shear_distance / c.shear_speed / c.dt));
   const auto every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(c.record_interval / c.dt)));
   const auto snap_every =
-      snapshot && snapshot_interval > 0.0
-          ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(snapshot_interval / c.dt)))
+      hooks.snapshot && hooks.snapshot_interval > 0.0
+          ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(hooks.snapshot_interval / c.dt)))
           : 0;
-  double normal_sum = 0.0;
   t0 = clock::now();
-  for (std::uint64_t k = 0; k <= steps; ++k) {
+  const std::uint64_t first = st.step;
+  for (std::uint64_t k = first; k <= steps; ++k) {
+    pause_point(k);
     if (k > 0) disk.step(s, load);
-    normal_sum += s.walls[rig::disk].force.z();
-    if (snap_every && k % snap_every == 0) snapshot(s, s.time - t_start);
+    st.normal_sum += s.walls[rig::disk].force.z();
+    if (snap_every && k % snap_every == 0) hooks.snapshot(s, s.time - st.t_start);
     if (k % every == 0) {
       ShearRecord r{};
       const Wall &ur = s.walls[rig::upper_ring], &um = s.walls[rig::upper_rim], &d = s.walls[rig::disk];
-      r.time_s = s.time - t_start;
-      r.shear_displacement_m = ur.origin.x() - x0;
+      r.time_s = s.time - st.t_start;
+      r.shear_displacement_m = ur.origin.x() - st.x0;
       r.force_ring_N = -ur.force.x();
       r.force_rim_N = -um.force.x();
       r.force_disk_N = -d.force.x();
@@ -294,7 +325,7 @@ ShearResult run_shear_test(const Sample& sample, const ShearBoxConfig& c, double
                              s.walls[rig::base].force.x() + (c.disk_moves_with_ring ? 0.0 : d.force.x());
       r.normal_force_N = d.force.z();
       r.disk_height_m = d.origin.z();
-      r.dilation_m = d.origin.z() - z0;
+      r.dilation_m = d.origin.z() - st.z0;
       r.kinetic_energy_J = s.kinetic_energy();
       r.intact_bonds = s.bonds.intact_count();
       r.contacts = s.contact_count();
@@ -319,12 +350,21 @@ ShearResult run_shear_test(const Sample& sample, const ShearBoxConfig& c, double
       }
       res.max_escaped = std::max(res.max_escaped, r.escaped);
       res.records.push_back(r);
-      if (k % (every * 20) == 0) report("shear", double(k) / double(steps), t0, k);
+      if (k % (every * 20) == 0) report("shear", double(k) / double(steps), t0, k - first);
     }
   }
-  res.mean_normal_force_N = normal_sum / double(steps + 1);
-  res.breaks.assign(s.bonds.breaks.begin() + static_cast<std::ptrdiff_t>(breaks_before), s.bonds.breaks.end());
-  return res;
+  res.mean_normal_force_N = st.normal_sum / double(steps + 1);
+  res.breaks.assign(s.bonds.breaks.begin() + static_cast<std::ptrdiff_t>(st.breaks_before), s.bonds.breaks.end());
+  st.phase = ShearTestState::Phase::done;
+  st.step = 0;
+  st.disk_vz = disk.vz;
+}
+
+ShearResult run_shear_test(const Sample& sample, const ShearBoxConfig& c, double load, const ProgressFn& progress,
+                           const SnapshotFn& snapshot, double snapshot_interval) {
+  ShearTestState st = start_shear_test(sample, c, load);
+  continue_shear_test(st, c, {progress, snapshot, snapshot_interval, {}, {}, nullptr});
+  return std::move(st.result);
 }
 
 }  // namespace dem

@@ -5,7 +5,9 @@
 // Walls: base plane; lower ring (fixed) with a rim flange at the shear plane; upper ring (moving) with
 // its own rim flange; the loading disk inside the upper ring. The rims close the opening between the
 // rings when the upper ring moves, so no particle can leave through it.
+#include <atomic>
 #include <cstdint>
+#include <stdexcept>
 #include <functional>
 #include <string>
 #include <vector>
@@ -72,13 +74,19 @@ struct SampleReport {
   std::size_t bonds_formed = 0;
 };
 
+// The run stopped because it was asked to (e.g. SIGINT), at a consistent point and after its checkpoint.
+struct Interrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 struct Sample {
   System system;
   SampleReport report;
 };
 
 // Fills, settles and (for bond_stage = after_settling) bonds a sample. Deterministic for a given seed.
-Sample prepare_sample(const ShearBoxConfig& c);
+// When *stop becomes true it throws Interrupted (a preparation is short and is redone on resume).
+Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop = nullptr);
 
 struct ShearRecord {
   double time_s, shear_displacement_m, shear_force_N, fixed_part_force_N, normal_force_N, disk_height_m,
@@ -111,7 +119,37 @@ using ProgressFn = std::function<void(const Progress&)>;
 // Called during the shear phase every snapshot_interval seconds with the system and the shear time.
 using SnapshotFn = std::function<void(const System&, double)>;
 
-// Loads a copy of the sample with normal_load_N and shears it.
+// A shear test in progress: everything needed to continue it bit for bit, so that a checkpoint of it
+// and a resumed run give exactly the numbers of an uninterrupted one.
+struct ShearTestState {
+  enum class Phase : std::uint8_t { load, shear, done };
+  System system;
+  double normal_load_N = 0.0;
+  double disk_vz = 0.0;  // vertical velocity of the loading disk (integrated with the load)
+  Phase phase = Phase::load;
+  std::uint64_t step = 0;  // next step of the phase
+  double x0 = 0.0, z0 = 0.0, t_start = 0.0, normal_sum = 0.0;  // shear phase: start values and sums
+  std::uint64_t breaks_before = 0;
+  ShearResult result;  // records so far
+};
+
+struct ShearHooks {
+  ProgressFn progress;
+  SnapshotFn snapshot;
+  double snapshot_interval = 0.0;  // [s] of shear time; 0 = no snapshots
+  // Asked between steps (where the state is consistent); when it returns true, checkpoint(state) is called.
+  std::function<bool()> checkpoint_due;
+  std::function<void(const ShearTestState&)> checkpoint;
+  // When it becomes true, the test writes a checkpoint and throws Interrupted.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+// A copy of the sample, ready to be loaded with normal_load_N and sheared.
+ShearTestState start_shear_test(const Sample& sample, const ShearBoxConfig& c, double normal_load_N);
+// Runs the test from wherever the state is to its end (phase done; the result is in state.result).
+void continue_shear_test(ShearTestState& state, const ShearBoxConfig& c, const ShearHooks& hooks = {});
+
+// Loads a copy of the sample with normal_load_N and shears it (start + continue, no checkpoints).
 ShearResult run_shear_test(const Sample& sample, const ShearBoxConfig& c, double normal_load_N,
                            const ProgressFn& progress = {}, const SnapshotFn& snapshot = {},
                            double snapshot_interval = 0.0);

@@ -266,6 +266,15 @@ void System::step() {
   time += dt;
   ++steps;
   evaluate_forces();
+  // Energy audit: work of the walls and of particles with prescribed motion on the free particles.
+  auto add_work = [&](double dw) {
+    wall_work_ += dw;
+    wall_work_abs_ += std::abs(dw);
+  };
+  for (const Wall& w : walls) add_work(-w.force.dot(w.velocity) * dt);
+  for (std::size_t i = 0; i < n; ++i)
+    if (p.motion[i] != Motion::free)
+      add_work(-((p.f[i] - p.mass[i] * settings.gravity - p.f_ext[i]).dot(p.v[i]) + (p.t[i] - p.t_ext[i]).dot(p.w[i])) * dt);
   if (settings.guard_interval > 0 && steps % settings.guard_interval == 0) check_guards();
 #pragma omp parallel for schedule(static) if (parallel_worthwhile(n))
   for (std::size_t i = 0; i < n; ++i) {
@@ -275,7 +284,7 @@ void System::step() {
   }
 }
 
-void System::check_guards() const {
+void System::check_guards() {
   const Particles& p = particles;
   auto fail = [&](const std::string& what) {
     throw SimulationError("step " + std::to_string(steps) + " (t = " + std::to_string(time) + " s): " + what);
@@ -313,6 +322,54 @@ void System::check_guards() const {
         fail(o.str());
       }
     }
+  if (settings.max_energy_gain > 0.0) {
+    const double kinetic = kinetic_energy(), elastic = elastic_energy();
+    const double energy = kinetic + potential_energy() + elastic;
+    if (!energy_ref_set_) {
+      energy_ref_ = energy - wall_work_;
+      energy_ref_set_ = true;
+    }
+    energy_scale_ = std::max(energy_scale_, kinetic + elastic);
+    const double gain = energy - wall_work_ - energy_ref_;
+    const double scale = energy_scale_ + wall_work_abs_ + 1e-12 * std::abs(energy_ref_);
+    if (gain > settings.max_energy_gain * scale) {
+      std::ostringstream o;
+      o << "the energy grew by " << gain << " J more than the walls' work (energy scale " << scale
+        << " J, limit " << settings.max_energy_gain << " x that; kinetic " << kinetic << " J, elastic " << elastic
+        << " J): the integration is unstable (dt = " << settings.dt << " s against the Rayleigh time "
+        << rayleigh_time_step(*this) << " s) or a force does work it should not";
+      fail(o.str());
+    }
+  }
+}
+
+double System::potential_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < particles.size(); ++i)
+    if (particles.motion[i] == Motion::free)
+      e -= (particles.mass[i] * settings.gravity + particles.f_ext[i]).dot(particles.x[i]);
+  return e;
+}
+
+double System::elastic_energy() const {
+  const Particles& p = particles;
+  double e = bonds.total_energy();
+  const auto& pairs = neighbours_.pairs();
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (!touching_[k]) continue;
+    const auto [i, j] = pairs[k];
+    const double overlap = p.radius[i] + p.radius[j] - (p.x[j] - p.x[i]).norm();
+    if (overlap > 0.0)
+      e += hertz::normal_energy(materials.pair(p.material[i], p.material[j]).Estar,
+                               p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]), overlap);
+  }
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      WallTouch t;
+      if (wall_touching_[i * walls.size() + w] && touch(walls[w], p.x[i], p.radius[i], t))
+        e += hertz::normal_energy(materials.wall_pair(p.material[i], walls[w].material).Estar, p.radius[i], t.overlap);
+    }
+  return e;
 }
 
 double System::max_overlap_ratio() const {
@@ -338,7 +395,8 @@ std::size_t System::wall_contact_count() const {
 double System::kinetic_energy() const {
   double e = 0.0;
   for (std::size_t i = 0; i < particles.size(); ++i)
-    e += 0.5 * particles.mass[i] * particles.v[i].squaredNorm() +
+    if (particles.motion[i] == Motion::free)
+      e += 0.5 * particles.mass[i] * particles.v[i].squaredNorm() +
          0.5 / particles.inv_inertia[i] * particles.w[i].squaredNorm();
   return e;
 }

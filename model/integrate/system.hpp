@@ -37,6 +37,12 @@ struct Settings {
   // paper's soft spheres (G = 2.88 MPa) do reach overlaps of half their radius under load (README).
   std::uint64_t guard_interval = 100;
   double max_overlap_fraction = 1.0;
+  // Energy audit: the run stops when the energy (kinetic + gravity and constant-load potential +
+  // Hertz normal and bond strain energy) exceeds its value at the first check plus the work the walls
+  // and prescribed particles did on the free particles by more than this fraction of the energy scale (largest kinetic + elastic
+  // energy seen, plus the absolute wall work). Contacts and friction only dissipate, so a gain means
+  // an unstable integration (dt too large) or a bug. 0 disables it.
+  double max_energy_gain = 0.25;
   // dt above 0.2 x the smallest Rayleigh time is refused at initialise unless allowed (tests that
   // impose the motion instead of integrating it allow it).
   bool allow_large_dt = false;
@@ -86,7 +92,15 @@ class System {
   const ContactHistory& pair_history(std::size_t k) const { return history_[k]; }
   // Force of wall w on particle p in the last evaluation.
   const Vec3& wall_force_on(std::size_t p, std::size_t w) const { return wall_f_[p * walls.size() + w]; }
+  // Energies of the free particles (those with prescribed motion are drivers, like walls).
   double kinetic_energy() const;  // translational + rotational [J]
+  // -sum m g.x - sum f_ext.x (gravity and the constant external loads as potentials) [J]
+  double potential_energy() const;
+  // Hertz normal strain energy of the touching contacts (8/15 E* sqrt(R*) delta^5/2) + bond strain energy [J]
+  double elastic_energy() const;
+  // Work done on the free particles by the walls and by particles with prescribed motion since
+  // initialise: sum over steps of -F . v dt, F the contact load on the driver [J]
+  double wall_work() const { return wall_work_; }
   // Largest sphere-sphere overlap divided by the smaller radius, over the contacts of the last evaluation.
   double max_overlap_ratio() const;
 
@@ -97,7 +111,7 @@ class System {
   template <class Law>
   void wall_contacts(const Law& law);
   void refresh_neighbours();
-  void check_guards() const;
+  void check_guards();
 
   NeighbourList neighbours_;
   // Walls each particle may touch before the next rebuild (compressed rows), and the wall origins at
@@ -113,6 +127,10 @@ class System {
   std::vector<std::uint8_t> wall_touching_;
   BondOutput bond_out_;
   bool initialised_ = false;
+  // Energy audit (Settings::max_energy_gain).
+  double wall_work_ = 0.0, wall_work_abs_ = 0.0;
+  double energy_ref_ = 0.0, energy_scale_ = 0.0;
+  bool energy_ref_set_ = false;
 };
 
 // Smallest Rayleigh time over the particles (SPEC §1).

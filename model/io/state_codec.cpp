@@ -13,13 +13,14 @@ namespace dem::io {
 
 namespace {
 constexpr char magic[] = "SHEARBOX-SAMPLE";
-constexpr std::uint32_t version = 1;
+constexpr char test_magic[] = "SHEARBOX-TEST\0\0";  // same length as the sample's
+constexpr std::uint32_t version = 2;  // 2: the energy audit
 
 // Types stored as their bytes: trivially copyable ones, and the fixed-size Eigen vector (three doubles,
 // no alignment padding: Vec3 is declared DontAlign) and the plain structs built from it.
 template <class T>
 constexpr bool bitwise = std::is_trivially_copyable_v<T> || std::is_same_v<T, Vec3> || std::is_same_v<T, ContactHistory> ||
-                         std::is_same_v<T, BondBreak>;
+                         std::is_same_v<T, BondBreak> || std::is_same_v<T, ShearRecord>;
 static_assert(sizeof(Vec3) == 3 * sizeof(double));
 
 struct Writer {
@@ -88,6 +89,7 @@ struct StateCodec {
     w.pod(s.settings.guard_interval);
     w.pod(s.settings.max_overlap_fraction);
     w.pod(s.settings.allow_large_dt);
+    w.pod(s.settings.max_energy_gain);
     w.pod(s.time);
     w.pod(s.steps);
     w.str(std::string(law_name(s.law)));
@@ -146,6 +148,8 @@ struct StateCodec {
     w.vec(s.wall_f_);
     w.vec(s.wall_touching_);
     w.pod(s.initialised_);
+    for (double v : {s.wall_work_, s.wall_work_abs_, s.energy_ref_, s.energy_scale_}) w.pod(v);
+    w.pod(s.energy_ref_set_);
   }
 
   static void read(Reader& r, System& s) {
@@ -158,6 +162,7 @@ struct StateCodec {
     s.settings.guard_interval = r.pod<std::uint64_t>();
     s.settings.max_overlap_fraction = r.pod<double>();
     s.settings.allow_large_dt = r.pod<bool>();
+    s.settings.max_energy_gain = r.pod<double>();
     s.time = r.pod<double>();
     s.steps = r.pod<std::uint64_t>();
     const std::string law = r.str();
@@ -228,6 +233,8 @@ struct StateCodec {
     s.wall_f_ = r.vec<Vec3>();
     s.wall_touching_ = r.vec<std::uint8_t>();
     s.initialised_ = r.pod<bool>();
+    for (double* v : {&s.wall_work_, &s.wall_work_abs_, &s.energy_ref_, &s.energy_scale_}) *v = r.pod<double>();
+    s.energy_ref_set_ = r.pod<bool>();
   }
 };
 
@@ -241,18 +248,26 @@ void save_sample(const std::string& path, const Sample& sample, const std::strin
   write_atomic(path, w.o.str());
 }
 
-Sample load_sample(const std::string& path, std::string* config_text) {
+namespace {
+Reader open_state(const std::string& path, const char* expected_magic, const char* what) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read the sample file " + path);
+  if (!in) throw std::runtime_error("cannot read the " + std::string(what) + " file " + path);
   Reader r;
   r.path = path;
   r.data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   r.need(sizeof magic);
-  if (std::memcmp(r.data.data(), magic, sizeof magic) != 0) throw std::runtime_error(path + " is not a shearbox sample file");
+  if (std::memcmp(r.data.data(), expected_magic, sizeof magic) != 0)
+    throw std::runtime_error(path + " is not a shearbox " + what + " file");
   r.at = sizeof magic;
   if (const auto v = r.pod<std::uint32_t>(); v != version)
-    throw std::runtime_error(path + ": sample file version " + std::to_string(v) + ", this build reads version " +
+    throw std::runtime_error(path + ": " + what + " file version " + std::to_string(v) + ", this build reads version " +
                              std::to_string(version));
+  return r;
+}
+}  // namespace
+
+Sample load_sample(const std::string& path, std::string* config_text) {
+  Reader r = open_state(path, magic, "sample");
   Sample s;
   const std::string cfg = r.str();
   if (config_text) *config_text = cfg;
@@ -260,6 +275,49 @@ Sample load_sample(const std::string& path, std::string* config_text) {
   StateCodec::read(r, s.system);
   if (r.at != r.data.size()) throw std::runtime_error(path + ": trailing bytes after the sample");
   return s;
+}
+
+void save_shear_state(const std::string& path, const ShearTestState& st, const std::string& config_text) {
+  Writer w;
+  w.o.write(test_magic, sizeof magic);
+  w.pod(version);
+  w.str(config_text);
+  for (double v : {st.normal_load_N, st.disk_vz, st.x0, st.z0, st.t_start, st.normal_sum}) w.pod(v);
+  w.pod(st.phase);
+  w.pod(st.step);
+  w.pod(st.breaks_before);
+  const ShearResult& res = st.result;
+  for (double v : {res.normal_load_N, res.bed_height_loaded_m, res.mean_normal_force_N, res.max_overlap_ratio}) w.pod(v);
+  for (std::size_t v : {res.bonds_at_shear_start, res.bonds_crossing_plane, res.bonds_formed_at_load, res.max_escaped})
+    w.pod<std::uint64_t>(v);
+  w.vec(res.records);
+  w.vec(res.breaks);
+  StateCodec::write(w, st.system);
+  write_atomic(path, w.o.str());
+}
+
+ShearTestState load_shear_state(const std::string& path, std::string* config_text) {
+  Reader r = open_state(path, test_magic, "shear-test checkpoint");
+  ShearTestState st;
+  const std::string cfg = r.str();
+  if (config_text) *config_text = cfg;
+  for (double* v : {&st.normal_load_N, &st.disk_vz, &st.x0, &st.z0, &st.t_start, &st.normal_sum}) *v = r.pod<double>();
+  const auto phase = r.pod<std::uint8_t>();
+  if (phase > static_cast<std::uint8_t>(ShearTestState::Phase::done)) throw std::runtime_error(path + ": corrupt phase");
+  st.phase = static_cast<ShearTestState::Phase>(phase);
+  st.step = r.pod<std::uint64_t>();
+  st.breaks_before = r.pod<std::uint64_t>();
+  ShearResult& res = st.result;
+  for (double* v : {&res.normal_load_N, &res.bed_height_loaded_m, &res.mean_normal_force_N, &res.max_overlap_ratio})
+    *v = r.pod<double>();
+  for (std::size_t* v : {&res.bonds_at_shear_start, &res.bonds_crossing_plane, &res.bonds_formed_at_load, &res.max_escaped})
+    *v = r.pod<std::uint64_t>();
+  res.records = r.vec<ShearRecord>();
+  res.breaks = r.vec<BondBreak>();
+  StateCodec::read(r, st.system);
+  if (r.at != r.data.size()) throw std::runtime_error(path + ": trailing bytes after the checkpoint");
+  if (st.breaks_before > st.system.bonds.breaks.size()) throw std::runtime_error(path + ": corrupt break count");
+  return st;
 }
 
 }  // namespace dem::io
