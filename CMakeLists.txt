@@ -25,6 +25,16 @@ find_package(Catch2 2 REQUIRED)
 
 enable_testing()
 
+# Fuzzing (scripts/fuzz.sh, preset "fuzz"): clang's libFuzzer with ASan + UBSan over the input readers.
+option(SHEARBOX_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
+if(SHEARBOX_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(model)
+  add_subdirectory(verification/fuzz)
+  return()
+endif()
+
 add_subdirectory(model)
 add_subdirectory(verification)
 add_subdirectory(apps)

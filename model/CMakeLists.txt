@@ -21,6 +21,7 @@ add_library(dem_io
   io/shear_config.cpp
   io/vtk.cpp
   io/state_codec.cpp
+  io/measured_data.cpp
 )
 target_include_directories(dem_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dem_io PUBLIC dem_model tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

@@ -17,8 +17,10 @@ add_executable(verification_tests
   tests/test_walls.cpp
   tests/test_guards.cpp
   tests/test_vtk.cpp
+  tests/test_corpus.cpp
 )
 target_link_libraries(verification_tests PRIVATE dem_verification dem_io Catch2::Catch2)
+target_compile_definitions(verification_tests PRIVATE SHEARBOX_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus")
 
 include(Catch)
 catch_discover_tests(verification_tests PROPERTIES LABELS verification)

@@ -100,7 +100,8 @@ void write_walls_vtp(const std::string& path, const System& s) {
   std::vector<int> wall_id;
   for (std::size_t w = 0; w < s.walls.size(); ++w) {
     const Wall& wall = s.walls[w];
-    const auto [u, v] = basis(wall.axis);
+    const auto uv = basis(wall.axis);  // (a named pair, not a structured binding: clang 14 cannot capture those)
+    const Vec3 u = uv.first, v = uv.second;
     auto ring = [&](double r, double h) {
       const std::size_t first = pts.size();
       for (int k = 0; k < seg; ++k) {

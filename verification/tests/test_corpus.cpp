@@ -1,0 +1,67 @@
+// The malformed-input corpus (issue 8): every file under verification/corpus is given to the reader it
+// targets; corpus/expected.txt says, per file, "OK" (accepted) or a fragment the rejection message must
+// contain (the line or key and the problem). A crash, a hang or an unexpected exception fails the test,
+// and so does a corpus file without an expectation. The fuzz targets (scripts/fuzz.sh) use the same
+// entry points and start from these files.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <sstream>
+
+#include "../fuzz/input_entries.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+}  // namespace
+
+TEST_CASE("malformed-input corpus: every file is accepted or rejected with the expected message", "[verification]") {
+  const fs::path root = SHEARBOX_CORPUS_DIR;
+  std::map<std::string, std::string> expected;
+  std::istringstream manifest(slurp(root / "expected.txt"));
+  for (std::string line; std::getline(manifest, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto bar = line.find(" | ");
+    REQUIRE(bar != std::string::npos);
+    expected[line.substr(0, bar)] = line.substr(bar + 3);
+  }
+  std::size_t seen = 0;
+  for (const char* kind : {"config", "measured"})
+    for (const auto& entry : fs::directory_iterator(root / kind)) {
+      const std::string name = std::string(kind) + "/" + entry.path().filename().string();
+      INFO(name);
+      const auto it = expected.find(name);
+      REQUIRE(it != expected.end());  // every corpus file states what must happen
+      const std::string text = slurp(entry.path());
+      const std::string message =
+          std::string(kind) == "config" ? dem::fuzz::consume_config(text) : dem::fuzz::consume_measured(text);
+      INFO("message: " << message);
+      if (it->second == "OK")
+        CHECK(message.empty());
+      else
+        CHECK_THAT(message, Catch::Contains(it->second));
+      ++seen;
+    }
+  CHECK(seen == expected.size());  // and every expectation has its file
+}
+
+TEST_CASE("measured data: a curve file gives its loads, curves and peaks", "[verification]") {
+  const auto d = dem::io::parse_measured(
+      "normal_load_N,displacement_m,shear_force_N,dilation_m\n200,0,0,0\n200,1e-3,80,-1e-5\n200,2e-3,75,-2e-5\n"
+      "400,0,0,0\n400,1e-3,150,1e-5\n400,2e-3,200,2e-5\n",
+      "t.csv");
+  REQUIRE(d.has_curves);
+  REQUIRE(d.has_dilation);
+  REQUIRE(d.curves.size() == 2);
+  CHECK(d.normal_loads_N == std::vector<double>{200.0, 400.0});
+  CHECK(d.peak_shear_force_N == std::vector<double>{80.0, 200.0});
+  CHECK(d.curves[0].dilation_m[2] == -2e-5);
+  CHECK(d.curves[1].displacement_m[1] == 1e-3);
+}
