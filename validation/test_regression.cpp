@@ -4,6 +4,7 @@
 // regenerate with scripts/regenerate_golden.sh.
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 
@@ -49,4 +50,54 @@ TEST_CASE("golden shear-box time series", "[regression]") {
   }
   CHECK_THROWS_WITH(dem::io::load_sample(file, nullptr), Catch::Contains("truncated") || Catch::Contains("corrupt"));
   std::filesystem::remove(file);
+
+  // A test checkpointed at an arbitrary step in each phase, saved, reloaded and continued gives the
+  // uninterrupted records bit for bit (the in-process half of the kill-and-resume test).
+  for (const std::uint64_t at : {std::uint64_t{1234}, std::uint64_t{9000}}) {
+    dem::ShearTestState st = dem::start_shear_test(s, cfg.box, cfg.normal_loads.at(0));
+    std::uint64_t calls = 0;
+    bool saved = false;
+    dem::ShearHooks hooks;
+    hooks.checkpoint = [&](const dem::ShearTestState& state) {
+      dem::io::save_shear_state(file, state, "cfg");
+      saved = true;
+    };
+    std::atomic<bool> stop{false};
+    hooks.stop = &stop;
+    hooks.checkpoint_due = [&] {
+      if (++calls == at) stop = true;  // ask to stop: the test checkpoints, then throws Interrupted
+      return false;
+    };
+    CHECK_THROWS_AS(dem::continue_shear_test(st, cfg.box, hooks), dem::Interrupted);
+    REQUIRE(saved);
+    std::string text;
+    dem::ShearTestState resumed = dem::io::load_shear_state(file, &text);
+    CHECK(text == "cfg");
+    CHECK(resumed.phase == (at < 5000 ? dem::ShearTestState::Phase::load : dem::ShearTestState::Phase::shear));
+    CHECK(resumed.step > 1000);
+    dem::continue_shear_test(resumed, cfg.box);
+    REQUIRE(resumed.phase == dem::ShearTestState::Phase::done);
+    CHECK(validation::records_differing(resumed.result, r) == 0);
+    CHECK(resumed.result.breaks.size() == r.breaks.size());
+    CHECK(resumed.result.mean_normal_force_N == r.mean_normal_force_N);
+  }
+  CHECK_THROWS_WITH(dem::io::load_shear_state(dir + "small.toml", nullptr), Catch::Contains("not a shearbox"));
+  std::filesystem::remove(file);
+}
+
+TEST_CASE("guard: a particle outside the rig stops the test, naming the step, the particle and its position",
+          "[regression]") {
+  const std::string dir = std::string(SHEARBOX_DATA_DIR) + "/golden/";
+  const auto cfg = dem::io::read_series(dem::io::parse_toml(dir + "small.toml"));
+  dem::Sample s = dem::prepare_sample(cfg.box);
+  s.system.particles.x[5] = dem::Vec3(0.5, 0.0, 0.004);  // far outside the rings
+  s.system.particles.v[5] = dem::Vec3::Zero();
+  std::string message;
+  try {
+    (void)dem::run_shear_test(s, cfg.box, 100.0);
+  } catch (const dem::SimulationError& e) {
+    message = e.what();
+  }
+  CHECK_THAT(message, Catch::Contains("step ") && Catch::Contains("particle 5, is at (0.") &&
+                          Catch::Contains("outside the rig"));
 }

@@ -69,6 +69,16 @@ std::size_t first_escaped(const System& s, const ShearBoxConfig& c) {
   }
   return s.particles.size();
 }
+// The guard's message: the step, the first particle outside, its position and the rig's bounds there.
+SimulationError escape_error(const System& s, const ShearBoxConfig& c, std::size_t count, const std::string& when) {
+  const std::size_t i = first_escaped(s, c);
+  std::ostringstream o;
+  o << "step " << s.steps << " (" << when << "): " << count << " particle(s) outside the rig; the first, particle "
+    << i << ", is at (" << s.particles.x[i].x() << ", " << s.particles.x[i].y() << ", " << s.particles.x[i].z()
+    << ") m, outside the rings of radius " << c.box_radius << " m or below the base (z = 0) or above the disk (z = "
+    << s.walls[rig::disk].origin.z() << " m)";
+  return SimulationError(o.str());
+}
 }  // namespace
 
 void validate(const ShearBoxConfig& c) {
@@ -194,6 +204,7 @@ Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop) {
   auto run_chunk = [&] {
     if (stop && stop->load(std::memory_order_relaxed)) throw Interrupted("sample preparation stopped on request");
     s.run(chunk);
+    if (const std::size_t n = escaped_count(s, c); n > 0) throw escape_error(s, c, n, "sample preparation");
   };
   while (s.time < c.settle_time_max) {
     run_chunk();
@@ -269,10 +280,14 @@ void continue_shear_test(ShearTestState& st, const ShearBoxConfig& c, const Shea
   const auto hold = static_cast<std::uint64_t>(c.load_hold_time / c.dt);
   auto t0 = clock::now();
   if (st.phase == ShearTestState::Phase::load) {
-    for (std::uint64_t k = st.step; k < ramp + hold; ++k) {
+    const std::uint64_t first_load = st.step;
+    for (std::uint64_t k = first_load; k < ramp + hold; ++k) {
       pause_point(k);
       disk.step(s, load * std::min(1.0, double(k + 1) / double(std::max<std::uint64_t>(ramp, 1))));
-      if (k % 2000 == 0) report("load", double(k) / double(ramp + hold), t0, k - st.step);
+      if (k % 2000 == 0) {
+        report("load", double(k) / double(ramp + hold), t0, k - first_load);
+        if (const std::size_t n = escaped_count(s, c); n > 0) throw escape_error(s, c, n, "loading");
+      }
     }
     if (c.bonds_enabled && c.bond_stage == "after_consolidation")
       res.bonds_formed_at_load = form_bonds(s.bonds, s.particles, c.bond);
@@ -334,10 +349,9 @@ void continue_shear_test(ShearTestState& st, const ShearBoxConfig& c, const Shea
       res.max_overlap_ratio = std::max(res.max_overlap_ratio, r.max_overlap_ratio);
       r.escaped = escaped_count(s, c);
       if (r.escaped > 0)
-        throw SimulationError("step " + std::to_string(s.steps) + " (shear displacement " +
-                              std::to_string(r.shear_displacement_m) + " m, load " + std::to_string(load) + " N): " +
-                              std::to_string(r.escaped) + " particle(s) outside the rig (first: " +
-                              std::to_string(first_escaped(s, c)) + ")");
+        throw escape_error(s, c, r.escaped,
+                           "shear displacement " + std::to_string(r.shear_displacement_m) + " m, load " +
+                               std::to_string(load) + " N");
       for (std::size_t b = 0; b < s.bonds.size(); ++b) {
         const auto [i, j] = s.bonds.pair[b];
         if (!s.bonds.intact[b]) continue;
