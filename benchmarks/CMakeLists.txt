@@ -7,3 +7,8 @@ set_target_properties(dem_benchmarks PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE
 add_test(NAME benchmarks.smoke
   COMMAND dem_benchmarks "--benchmark_filter=^BM_(Contact|Bond|Neighbour|DenseStep/1000/)" --benchmark_min_time=0.01)
 set_tests_properties(benchmarks.smoke PROPERTIES LABELS benchmark-smoke)
+
+# The peer race (benchmarks/peers/race.sh): our side, reading and writing LAMMPS data files.
+add_executable(race_ours peers/race_ours.cpp workloads.cpp)
+target_link_libraries(race_ours PRIVATE dem_model nlohmann_json::nlohmann_json)
+set_target_properties(race_ours PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -9,7 +9,8 @@
 namespace bench {
 // The settled shear-box sample of the paper's configuration (seed 1), bonded or not, cached per process.
 const dem::Sample& shear_box_sample(bool bonded);
-// A dense packing of n spheres (radius 1.8-2.2 mm) on a jittered cubic lattice with small overlaps and
-// random velocities, paper material, no walls, no gravity. Deterministic.
+// A dense packing of n spheres (radius 2.00-2.01 mm) on a cubic lattice whose neighbours all overlap a
+// little (<= 24 um), closed in a box of six planes (walls 0-5: x lo, x hi, y lo, y hi, z lo, z hi),
+// small random velocities, paper material, no gravity. Deterministic.
 dem::System dense_packing(std::size_t n);
 }  // namespace bench

@@ -24,25 +24,23 @@ inline double normal_elastic(double Estar, double Rstar, double overlap) {
 inline double normal_energy(double Estar, double Rstar, double overlap) {
   return 8.0 / 15.0 * Estar * std::sqrt(Rstar) * overlap * overlap * std::sqrt(overlap);
 }
-inline double normal_stiffness(double Estar, double Rstar, double overlap) {
-  return 2.0 * Estar * std::sqrt(Rstar * overlap);
-}
-inline double tangential_stiffness(double Gstar, double Rstar, double overlap) {
-  return 8.0 * Gstar * std::sqrt(Rstar * overlap);
-}
-// Damping coefficient 2 sqrt(5/6) |beta| sqrt(S m*).
-inline double damping_coefficient(double beta, double stiffness, double mstar) {
-  return -2.0 * sqrt_5_6 * beta * std::sqrt(stiffness * mstar);
-}
-// Total normal force (elastic + damping), with the tensile damping tail kept or clipped at zero.
-// The elastic part is returned through *elastic (it bounds the friction, see coulomb_cap).
-inline double normal_force(const PairParams& p, const ContactState& s, TensileDamping tensile, double* elastic) {
-  const double Sn = normal_stiffness(p.Estar, s.Rstar, s.overlap);
-  const double vn = s.vrel_damping.dot(s.n);
-  *elastic = normal_elastic(p.Estar, s.Rstar, s.overlap);
-  double fn = *elastic + damping_coefficient(p.beta, Sn, s.mstar) * vn;
-  if (tensile == TensileDamping::clip && fn < 0.0) fn = 0.0;
-  return fn;
+// The per-contact quantities every Hertz-Mindlin variant needs, with two square roots: the contact
+// radius a = sqrt(R* dn) gives Fn = 4/3 E* a dn, Sn = 2 E* a, St = 8 G* a, and sqrt(a m*) gives both
+// damping coefficients 2 sqrt(5/6) |beta| sqrt(S m*) = 2 sqrt(5/6) |beta| sqrt(2 E*) sqrt(a m*) (normal)
+// and ... sqrt(8 G*) sqrt(a m*) (tangential).
+struct HertzTerms {
+  double fn_elastic, fn, St, damp_t;  // elastic and total normal force, St, tangential damping coefficient
+};
+inline HertzTerms hertz_terms(const PairParams& p, const ContactState& s, TensileDamping tensile) {
+  const double a = std::sqrt(s.Rstar * s.overlap);
+  const double d = -2.0 * sqrt_5_6 * p.beta * std::sqrt(a * s.mstar);
+  HertzTerms t;
+  t.fn_elastic = 4.0 / 3.0 * p.Estar * a * s.overlap;
+  t.fn = t.fn_elastic + d * p.sqrt_2Estar * s.vrel_damping.dot(s.n);
+  if (tensile == TensileDamping::clip && t.fn < 0.0) t.fn = 0.0;
+  t.St = 8.0 * p.Gstar * a;
+  t.damp_t = d * p.sqrt_8Gstar;
+  return t;
 }
 // Coulomb cap |Ft| <= mu Fn_elastic; returns true when the contact slides.
 // The cap uses the elastic normal force: the damping force depends on the overlap only through Sn(dn),
@@ -67,17 +65,15 @@ struct HertzMindlinEDEM {
   TensileDamping tensile = TensileDamping::keep;
 
   ContactForce evaluate(const PairParams& p, const ContactState& s, ContactHistory& h) const {
-    double elastic = 0.0;
+    const hertz::HertzTerms t = hertz::hertz_terms(p, s, tensile);
     ContactForce out;
-    out.normal = hertz::normal_force(p, s, tensile, &elastic);
-
+    out.normal = t.fn;
     const Vec3 vt = s.vrel - s.n * s.vrel.dot(s.n);
     const Vec3 vt_damping = s.vrel_damping - s.n * s.vrel_damping.dot(s.n);
     h.tangential = into_tangent_plane(h.tangential, s.n) + vt * s.dt;
-    const double St = hertz::tangential_stiffness(p.Gstar, s.Rstar, s.overlap);
-    out.tangential = -St * h.tangential - hertz::damping_coefficient(p.beta, St, s.mstar) * vt_damping;
-    if (hertz::coulomb_cap(out.tangential, p.mu, elastic))
-      h.tangential = -out.tangential / St;  // the spring alone carries the sliding force
+    out.tangential = -t.St * h.tangential - t.damp_t * vt_damping;
+    if (hertz::coulomb_cap(out.tangential, p.mu, t.fn_elastic))
+      h.tangential = -out.tangential / t.St;  // the spring alone carries the sliding force
     return out;
   }
 };
@@ -93,16 +89,14 @@ struct HertzMindlinIncremental {
   TensileDamping tensile = TensileDamping::keep;
 
   ContactForce evaluate(const PairParams& p, const ContactState& s, ContactHistory& h) const {
-    double elastic = 0.0;
+    const hertz::HertzTerms t = hertz::hertz_terms(p, s, tensile);
     ContactForce out;
-    out.normal = hertz::normal_force(p, s, tensile, &elastic);
-
+    out.normal = t.fn;
     const Vec3 vt = s.vrel - s.n * s.vrel.dot(s.n);
     const Vec3 vt_damping = s.vrel_damping - s.n * s.vrel_damping.dot(s.n);
-    const double St = hertz::tangential_stiffness(p.Gstar, s.Rstar, s.overlap);
-    h.tangential = into_tangent_plane(h.tangential, s.n) - St * vt * s.dt;  // stored spring force
-    out.tangential = h.tangential - hertz::damping_coefficient(p.beta, St, s.mstar) * vt_damping;
-    if (hertz::coulomb_cap(out.tangential, p.mu, elastic)) h.tangential = out.tangential;
+    h.tangential = into_tangent_plane(h.tangential, s.n) - t.St * vt * s.dt;  // stored spring force
+    out.tangential = h.tangential - t.damp_t * vt_damping;
+    if (hertz::coulomb_cap(out.tangential, p.mu, t.fn_elastic)) h.tangential = out.tangential;
     return out;
   }
 };

@@ -79,6 +79,21 @@ void System::refresh_neighbours() {
     }
     wall_cand_start_[i + 1] = static_cast<std::uint32_t>(wall_cand_.size());
   }
+  // Wall contacts are evaluated for candidates only; every other slot must hold no contact (it cannot
+  // touch before the next rebuild), so clear any that a wall leaving the candidates left behind.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    std::uint32_t e = wall_cand_start_[i];
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      if (e < wall_cand_start_[i + 1] && wall_cand_[e] == w) {
+        ++e;
+        continue;
+      }
+      const std::size_t slot = i * walls.size() + w;
+      wall_history_[slot] = {};
+      wall_touching_[slot] = 0;
+      wall_f_[slot] = Vec3::Zero();
+    }
+  }
   wall_origin_at_build_.resize(walls.size());
   for (std::size_t w = 0; w < walls.size(); ++w) wall_origin_at_build_[w] = walls[w].origin;
   const auto& old_pairs = neighbours_.previous_pairs();
@@ -140,13 +155,18 @@ void System::wall_contacts(const Law& law) {
     }
     // One physical contact seen by two primitives (a sphere on the seam of a ring and its rim, or on
     // the edge shared by two walls) has two nearly parallel normals: keep only the deeper one.
+    const std::uint32_t c0 = wall_cand_start_[i], c1 = wall_cand_start_[i + 1];
     if (merge_cos < 1.0)
-      for (std::size_t w = 0; w < nw; ++w)
-        for (std::size_t u = 0; u < nw && hit[w]; ++u)
+      for (std::uint32_t e = c0; e < c1; ++e)
+        for (std::uint32_t f = c0; f < c1 && hit[wall_cand_[e]]; ++f) {
+          const std::uint32_t w = wall_cand_[e], u = wall_cand_[f];
           if (u != w && hit[u] && touches[u].n.dot(touches[w].n) > merge_cos &&
               (touches[u].overlap > touches[w].overlap || (touches[u].overlap == touches[w].overlap && u < w)))
             hit[w] = false;
-    for (std::size_t w = 0; w < nw; ++w) {
+        }
+    // Only candidate walls can touch; the other slots stay empty (see refresh_neighbours).
+    for (std::uint32_t e = c0; e < c1; ++e) {
+      const std::uint32_t w = wall_cand_[e];
       const std::size_t slot = i * nw + w;
       if (!hit[w]) {
         wall_history_[slot] = {};
@@ -245,8 +265,9 @@ void System::evaluate_forces() {
 
   std::visit([&](const auto& l) { wall_contacts(l); }, law);
   for (std::size_t w = 0; w < walls.size(); ++w) walls[w].force = Vec3::Zero();
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t w = 0; w < walls.size(); ++w) walls[w].force -= wall_f_[i * walls.size() + w];
+  for (std::size_t i = 0; i < n; ++i)  // in particle order, as before: non-candidate slots are zero
+    for (std::uint32_t e = wall_cand_start_[i]; e < wall_cand_start_[i + 1]; ++e)
+      walls[wall_cand_[e]].force -= wall_f_[i * walls.size() + wall_cand_[e]];
 }
 
 void System::step() {

@@ -29,6 +29,10 @@ double rayleigh_time(const Material& m, double radius) {
   return pi * radius * std::sqrt(m.density / m.shear_modulus()) / (0.1631 * m.poisson_ratio + 0.8766);
 }
 
+PairParams PairParams::make(double Estar, double Gstar, double beta, double mu, double restitution) {
+  return {Estar, Gstar, beta, mu, restitution, std::sqrt(2.0 * Estar), std::sqrt(8.0 * Gstar)};
+}
+
 int MaterialTable::add(const Material& m) {
   const int old = n_;
   std::vector<Interaction> grown((old + 1) * (old + 1));
@@ -53,10 +57,10 @@ void MaterialTable::finalise() {
     for (int b = 0; b < n_; ++b) {
       const Interaction& in = interactions_[a * n_ + b];
       const double beta = damping_ratio(in.restitution);
-      pairs_[a * n_ + b] = {mixed_young(materials_[a], materials_[b]), mixed_shear(materials_[a], materials_[b]), beta,
-                            in.friction, in.restitution};
-      wall_pairs_[a * n_ + b] = {wall_young(materials_[a]), wall_shear(materials_[a]), beta, in.friction,
-                                 in.restitution};
+      pairs_[a * n_ + b] = PairParams::make(mixed_young(materials_[a], materials_[b]),
+                                            mixed_shear(materials_[a], materials_[b]), beta, in.friction, in.restitution);
+      wall_pairs_[a * n_ + b] =
+          PairParams::make(wall_young(materials_[a]), wall_shear(materials_[a]), beta, in.friction, in.restitution);
     }
 }
 

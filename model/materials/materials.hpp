@@ -27,6 +27,9 @@ struct PairParams {
   double beta = 0.0;   // EDEM damping ratio ln e / sqrt(ln^2 e + pi^2), <= 0
   double mu = 0.0;     // Coulomb coefficient
   double restitution = 1.0;
+  // sqrt(2 E*) and sqrt(8 G*), so that the law needs one square root for sqrt(S m*) (see hertz_mindlin.hpp).
+  double sqrt_2Estar = 0.0, sqrt_8Gstar = 0.0;
+  static PairParams make(double Estar, double Gstar, double beta, double mu, double restitution);
 };
 
 // 1/E* = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j
