@@ -13,7 +13,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # Results must not depend on contraction choices the compiler makes per build:
 # no -ffast-math, and no fused multiply-add contraction, so that 1 and 2 threads agree bit for bit.
-add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+# -fno-math-errno only lets sqrt be one instruction (no errno path); it changes no result.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)

@@ -31,7 +31,7 @@ inline double normal_energy(double Estar, double Rstar, double overlap) {
 struct HertzTerms {
   double fn_elastic, fn, St, damp_t;  // elastic and total normal force, St, tangential damping coefficient
 };
-inline HertzTerms hertz_terms(const PairParams& p, const ContactState& s, TensileDamping tensile) {
+[[gnu::always_inline]] inline HertzTerms hertz_terms(const PairParams& p, const ContactState& s, TensileDamping tensile) {
   const double a = std::sqrt(s.Rstar * s.overlap);
   const double d = -2.0 * sqrt_5_6 * p.beta * std::sqrt(a * s.mstar);
   HertzTerms t;
@@ -64,7 +64,7 @@ struct HertzMindlinEDEM {
       "EDEM Hertz-Mindlin no-slip: total tangential displacement history, Ft = -St(dn) * delta_t";
   TensileDamping tensile = TensileDamping::keep;
 
-  ContactForce evaluate(const PairParams& p, const ContactState& s, ContactHistory& h) const {
+  [[gnu::always_inline]] ContactForce evaluate(const PairParams& p, const ContactState& s, ContactHistory& h) const {
     const hertz::HertzTerms t = hertz::hertz_terms(p, s, tensile);
     ContactForce out;
     out.normal = t.fn;
@@ -88,7 +88,7 @@ struct HertzMindlinIncremental {
       "Hertz-Mindlin with incremental tangential force, dFt = -St(dn) vt dt";
   TensileDamping tensile = TensileDamping::keep;
 
-  ContactForce evaluate(const PairParams& p, const ContactState& s, ContactHistory& h) const {
+  [[gnu::always_inline]] ContactForce evaluate(const PairParams& p, const ContactState& s, ContactHistory& h) const {
     const hertz::HertzTerms t = hertz::hertz_terms(p, s, tensile);
     ContactForce out;
     out.normal = t.fn;

@@ -12,8 +12,12 @@
 
 namespace dem {
 
-ContactState pair_state(const Particles& p, const std::vector<Vec3>& vp, const std::vector<Vec3>& wp, std::size_t i,
-                        std::size_t j, double dt) {
+namespace {
+// Geometry and relative velocities of a sphere-sphere contact (n from i to j, common contact point).
+// vp, wp: the predicted end-of-step velocities and spins, for the damping (see ContactState).
+[[gnu::always_inline]] inline ContactState pair_state(const Particles& p, const std::vector<Vec3>& vp,
+                                                      const std::vector<Vec3>& wp, std::size_t i, std::size_t j,
+                                                      double dt) {
   ContactState s;
   const Vec3 d = p.x[j] - p.x[i];
   const double dist = d.norm();
@@ -28,6 +32,7 @@ ContactState pair_state(const Particles& p, const std::vector<Vec3>& vp, const s
   s.dt = dt;
   return s;
 }
+}  // namespace
 
 void System::initialise() {
   if (!(settings.dt > 0.0)) throw std::invalid_argument("settings.dt must be > 0");
@@ -99,17 +104,22 @@ void System::refresh_neighbours() {
   const auto& old_pairs = neighbours_.previous_pairs();
   // Carry each contact's history to its (i, j) key in the new, sorted list (a merge of two sorted lists).
   const auto& fresh = neighbours_.pairs();
+  // The touching flags go with it: a pair not touching holds zeros (sphere_contacts relies on that).
   std::vector<ContactHistory> carried(fresh.size());
+  std::vector<std::uint8_t> carried_touching(fresh.size(), 0);
   std::size_t a = 0;
   for (std::size_t b = 0; b < fresh.size(); ++b) {
     while (a < old_pairs.size() && old_pairs[a] < fresh[b]) ++a;
-    if (a < old_pairs.size() && old_pairs[a] == fresh[b]) carried[b] = history_[a];
+    if (a < old_pairs.size() && old_pairs[a] == fresh[b]) {
+      carried[b] = history_[a];
+      carried_touching[b] = touching_[a];
+    }
   }
   history_ = std::move(carried);
+  touching_ = std::move(carried_touching);
   pair_f_.assign(fresh.size(), Vec3::Zero());
   pair_ti_.assign(fresh.size(), Vec3::Zero());
   pair_tj_.assign(fresh.size(), Vec3::Zero());
-  touching_.assign(fresh.size(), 0);
 }
 
 template <class Law>
@@ -123,9 +133,11 @@ void System::sphere_contacts(const Law& law) {
     const std::uint32_t i = pairs[k].i, j = pairs[k].j;
     const double reach = p.radius[i] + p.radius[j];
     if ((p.x[j] - p.x[i]).squaredNorm() >= reach * reach) {
-      history_[k] = {};
-      touching_[k] = 0;
-      pair_f_[k] = pair_ti_[k] = pair_tj_[k] = Vec3::Zero();
+      if (touching_[k]) {  // the contact just ended (slots of pairs apart already hold zeros)
+        history_[k] = {};
+        touching_[k] = 0;
+        pair_f_[k] = pair_ti_[k] = pair_tj_[k] = Vec3::Zero();
+      }
       continue;
     }
     const ContactState s = pair_state(p, v_pred_, w_pred_, i, j, dt);

@@ -55,10 +55,6 @@ struct SimulationError : std::runtime_error {
 
 inline constexpr std::size_t max_walls = 32;
 
-// Geometry and relative velocities of a sphere-sphere contact (n from i to j, common contact point).
-// vp, wp: the predicted end-of-step velocities and spins, for the damping (see ContactState).
-ContactState pair_state(const Particles& p, const std::vector<Vec3>& vp, const std::vector<Vec3>& wp, std::size_t i,
-                        std::size_t j, double dt);
 
 class System {
  public:
