@@ -18,6 +18,8 @@ add_executable(verification_tests
   tests/test_guards.cpp
   tests/test_vtk.cpp
   tests/test_corpus.cpp
+  tests/test_threads.cpp
+  ${PROJECT_SOURCE_DIR}/benchmarks/workloads.cpp
 )
 target_link_libraries(verification_tests PRIVATE dem_verification dem_io Catch2::Catch2)
 target_compile_definitions(verification_tests PRIVATE SHEARBOX_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus")

@@ -52,7 +52,7 @@ def lammps_input(data, side, steps):
                             f"{p['xgammat']:.10g} {mu} damping tsuji")
     walls = []
     if side["workload"] == "A":
-        walls.append(f"region ring cylinder z 0 0 {side['cylinder_radius']} 0 {side['cylinder_height']} side in open 4")
+        walls.append(f"region ring cylinder z 0 0 {side['cylinder_radius']} 0 {side['cylinder_height']} side in open 1 open 2")
         walls.append(f"region base plane 0 0 0 0 0 1 side in")
         for r in ("ring", "base"):
             walls.append(f"fix w_{r} all wall/gran/region granular {law(wall_modulus_lammps(E, nu), side['friction_wall'])} region {r}")
