@@ -1,4 +1,4 @@
-add_executable(shearbox shearbox.cpp commands/verify.cpp commands/impact.cpp commands/series.cpp)
+add_executable(shearbox shearbox.cpp commands/verify.cpp commands/impact.cpp commands/series.cpp commands/calibrate.cpp)
 target_include_directories(shearbox PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shearbox PRIVATE dem_verification dem_io CLI11::CLI11)
 set_target_properties(shearbox PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -52,3 +52,17 @@ add_test(NAME cli.unknown_option COMMAND shearbox verify --no-such-option)
 set_tests_properties(cli.unknown_option PROPERTIES WILL_FAIL TRUE)
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${cli_tests} PROPERTIES LABELS verification)
+
+# `shearbox calibrate` refuses bad measured files before any simulation, naming the line and the problem.
+foreach(bad "missing_value|:3: 1 value\\(s\\), the header has 2 columns" "one_load|:[0-9]+: 1 normal load\\(s\\)"
+            "negative_force|:2: column peak_shear_force_N is -179.03; it may not be negative"
+            "non_numeric|:2: column peak_shear_force_N is 'abc', not a finite number"
+            "loads_decreasing|:3: normal_load_N 200 does not increase" "missing_column_header|:1: the header is")
+  string(REPLACE "|" ";" parts "${bad}")
+  list(GET parts 0 name)
+  list(GET parts 1 pattern)
+  add_test(NAME cli.calibrate_rejects_${name}
+    COMMAND shearbox calibrate --measured ${PROJECT_SOURCE_DIR}/verification/corpus/measured/${name}.csv)
+  set_tests_properties(cli.calibrate_rejects_${name} PROPERTIES LABELS validation
+                       PASS_REGULAR_EXPRESSION "${name}.csv${pattern}")
+endforeach()

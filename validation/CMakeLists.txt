@@ -4,6 +4,7 @@ add_executable(validation_tests
   test_mohr_coulomb_table2.cpp
   test_shear_physics.cpp
   test_regression.cpp
+  test_calibration.cpp
 )
 target_link_libraries(validation_tests PRIVATE dem_io Catch2::Catch2)
 target_include_directories(validation_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)

@@ -13,4 +13,5 @@ Runner add_impact(CLI::App& app);
 Runner add_series(CLI::App& app, bool* as_default);
 Runner add_config(CLI::App& app);
 Runner add_check(CLI::App& app);
+Runner add_calibrate(CLI::App& app);
 }  // namespace shearbox

@@ -34,11 +34,6 @@ namespace shearbox {
 
 namespace {
 
-dem::io::SeriesConfig load_config(const std::string& file, const std::vector<std::string>& sets) {
-  toml::table t = file.empty() ? dem::io::parse_toml(dem::io::default_shear_toml(), true) : dem::io::parse_toml(file);
-  dem::io::apply_overrides(t, sets);
-  return dem::io::read_series(t);
-}
 
 std::string load_name(double load) {
   std::ostringstream o;
@@ -152,7 +147,7 @@ int run_series(const SeriesOptions& o) {
     if (!(o.checkpoint_every > 0.0))
       throw dem::io::ConfigError("--checkpoint-every " + std::to_string(o.checkpoint_every) +
                                  " is not allowed: a positive number of seconds");
-    cfg = load_config(resume ? (fs::path(o.resume) / "config.toml").string() : o.config, o.sets);
+    cfg = dem::io::load_series(resume ? (fs::path(o.resume) / "config.toml").string() : o.config, o.sets);
     if (o.seeds > 0) {
       if (o.seeds > 100) throw dem::io::ConfigError("--seeds " + std::to_string(o.seeds) + " is not allowed: 1 ... 100");
       cfg.seeds = o.seeds;
@@ -472,7 +467,7 @@ struct CheckOptions {
 
 int run_check(const CheckOptions& o) {
   try {
-    const auto cfg = load_config(o.config, o.sets);
+    const auto cfg = dem::io::load_series(o.config, o.sets);
     const auto& b = cfg.box;
     const double a = b.radius_min, c = b.radius_max;
     const double mean_r3 = b.size_distribution == "uniform_radius" ? (std::pow(c, 4) - std::pow(a, 4)) / (4 * (c - a))

@@ -243,6 +243,12 @@ std::string to_toml(const SeriesConfig& c) {
   return o.str();
 }
 
+SeriesConfig load_series(const std::string& file, const std::vector<std::string>& sets) {
+  toml::table t = file.empty() ? parse_toml(default_shear_toml(), true) : parse_toml(file);
+  apply_overrides(t, sets);
+  return read_series(t);
+}
+
 double shear_area(const SeriesConfig& c) { return analysis::circle_area(c.area == "d60" ? 0.060 : 0.064); }
 
 void write_atomic(const std::string& path, const std::string& content) {

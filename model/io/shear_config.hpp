@@ -22,6 +22,8 @@ struct SeriesConfig {
 
 std::string default_shear_toml();
 SeriesConfig read_series(const toml::table& root);
+// The file (or, when empty, the default configuration) with `--set key=value` overrides applied.
+SeriesConfig load_series(const std::string& file, const std::vector<std::string>& sets);
 // The resolved configuration as TOML (saved beside the results).
 std::string to_toml(const SeriesConfig& c);
 double shear_area(const SeriesConfig& c);

@@ -1,0 +1,202 @@
+// `shearbox calibrate`: the paper's five-step calibration (model/calibration) on measured direct
+// shear data, with the report in the layout of the paper's Tables 1-3 and leave-one-load-out errors.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/mohr_coulomb.hpp"
+#include "calibration/calibration.hpp"
+#include "commands/commands.hpp"
+#include "io/measured_data.hpp"
+#include "io/shear_config.hpp"
+#include "io/toml_config.hpp"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace shearbox {
+namespace {
+
+struct CalibrateOptions {
+  std::string measured, config, out, fit = "least_squares";
+  std::vector<std::string> sets;
+  double fit_load = 0.0;
+  int packings = 2;
+  bool fit_friction = false, leave_one_out = true;
+};
+
+dem::calibration::Measured to_measured(const dem::io::MeasuredData& d) {
+  dem::calibration::Measured m;
+  m.normal_loads_N = d.normal_loads_N;
+  m.peak_shear_force_N = d.peak_shear_force_N;
+  for (const auto& c : d.curves) m.curves.push_back({c.normal_load_N, c.displacement_m, c.shear_force_N});
+  return m;
+}
+
+dem::calibration::Measured without(const dem::calibration::Measured& m, std::size_t l) {
+  dem::calibration::Measured s;
+  for (std::size_t k = 0; k < m.normal_loads_N.size(); ++k) {
+    if (k == l) continue;
+    s.normal_loads_N.push_back(m.normal_loads_N[k]);
+    s.peak_shear_force_N.push_back(m.peak_shear_force_N[k]);
+    if (!m.curves.empty()) s.curves.push_back(m.curves[k]);
+  }
+  return s;
+}
+
+json estimate_json(const dem::calibration::Estimate& e) {
+  return {{"value", e.value}, {"ci95", {e.lo, e.hi}}, {"per_packing", e.per_packing}};
+}
+
+int run_calibrate(const CalibrateOptions& o) {
+  dem::io::SeriesConfig cfg;
+  dem::calibration::Measured m;
+  dem::calibration::Options opt;
+  try {
+    cfg = dem::io::load_series(o.config, o.sets);
+    m = to_measured(dem::io::read_measured(o.measured));
+    if (o.packings < 1 || o.packings > 20)
+      throw dem::io::ConfigError("--packings " + std::to_string(o.packings) + " is not allowed: 1 ... 20");
+    if (o.fit != "least_squares" && o.fit != "one_load")
+      throw dem::io::ConfigError("--fit " + o.fit + " is not allowed: least_squares or one_load");
+  } catch (const std::exception& e) {
+    std::cerr << "shearbox calibrate: " << e.what() << "\n";
+    return 2;
+  }
+  opt.seeds.clear();
+  for (int k = 0; k < o.packings; ++k) opt.seeds.push_back(cfg.box.seed + 100 + static_cast<unsigned>(k));
+  opt.fit = o.fit;
+  opt.fit_load_N = o.fit_load;
+  opt.area_m2 = dem::io::shear_area(cfg);
+  opt.peak_window = cfg.peak_window;
+  opt.fit_friction = o.fit_friction;
+  dem::calibration::ParallelSimulator sim(cfg.threads);
+  const auto& loads = m.normal_loads_N;
+  std::printf("shearbox calibrate: %zu loads (%s), %d packing(s) (seeds %u ...), step 5 by %s\n", loads.size(),
+              m.curves.empty() ? "peaks only" : "curves", o.packings, opt.seeds.front(), o.fit.c_str());
+  dem::calibration::Result r;
+  std::vector<double> loo_error;
+  try {
+    r = dem::calibration::calibrate(m, cfg.box, opt, sim);
+    if (o.leave_one_out && loads.size() >= 3)
+      for (std::size_t l = 0; l < loads.size(); ++l) {
+        const auto rl = dem::calibration::calibrate(without(m, l), cfg.box, opt, sim);
+        std::vector<dem::ShearBoxConfig> packs;
+        for (unsigned s : opt.seeds) {
+          dem::ShearBoxConfig c = rl.calibrated;
+          c.seed = s;
+          packs.push_back(c);
+        }
+        double pk = 0.0;
+        for (const auto& per : sim.shear(packs, {loads[l]}))
+          pk += dem::calibration::curve_peak(per[0], opt.peak_window) / double(packs.size());
+        loo_error.push_back(pk / m.peak_shear_force_N[l] - 1.0);
+      }
+  } catch (const std::exception& e) {
+    std::cerr << "shearbox calibrate: " << e.what() << "\n";
+    return 1;
+  }
+  for (const auto& line : r.log) std::printf("  %s\n", line.c_str());
+
+  const auto mc_meas = dem::analysis::fit_mohr_coulomb(loads, m.peak_shear_force_N, opt.area_m2);
+  const auto mc_sim = dem::analysis::fit_mohr_coulomb(loads, r.simulated_peak_N, opt.area_m2);
+  const auto& b = r.calibrated;
+  std::printf("\nTable 1 (calibrated parameters; 95 %% intervals over the packings)\n");
+  std::printf("%-34s %14s %14s %28s\n", "parameter", "paper", "base", "calibrated");
+  std::printf("%-34s %14.4g %14.4g %14.4g [%.4g, %.4g]%s\n", "shear modulus [Pa]", 2.88e6, cfg.box.soil.shear_modulus(),
+              r.shear_modulus_Pa.value, r.shear_modulus_Pa.lo, r.shear_modulus_Pa.hi,
+              r.shear_modulus_fitted ? "" : " (not fitted: peaks only)");
+  std::printf("%-34s %14.4g %14.4g %14.4g [%.4g, %.4g]\n", "bond radius [m]", 1.2e-3, cfg.box.bond.radius,
+              r.bond_radius_m.value, r.bond_radius_m.lo, r.bond_radius_m.hi);
+  std::printf("%-34s %14.4g %14.4g %14.4g\n", "bond normal strength [Pa]", 7.738e4, cfg.box.bond.normal_strength,
+              b.bond.normal_strength);
+  std::printf("%-34s %14.4g %14.4g %14.4g\n", "bond shear strength [Pa]", 3.869e4, cfg.box.bond.shear_strength,
+              b.bond.shear_strength);
+  std::printf("%-34s %14.4g %14.4g %14.4g\n", "bond stiffness S_n = S_t [Pa/m]", 1.2e7, cfg.box.bond.shear_stiffness,
+              b.bond.shear_stiffness);
+  std::printf("%-34s %14.4g %14.4g %14.4g\n", "contact radius / radius", 4.0 / 3.0, cfg.box.contact_radius_factor,
+              b.contact_radius_factor);
+  std::printf("%-34s %14.4g %14.4g %14.4g%s\n", "ball-ball friction", 0.6, cfg.box.friction_particle,
+              b.friction_particle, r.friction_fitted ? "" : " (not fitted)");
+  std::printf("\nTable 2 (peak shear force [N])\n%8s %12s %14s %10s %16s\n", "N [N]", "measured", "calibrated",
+              "error", "leave-one-out");
+  for (std::size_t l = 0; l < loads.size(); ++l)
+    std::printf("%8g %12.2f %14.2f %9.1f%% %15s\n", loads[l], m.peak_shear_force_N[l], r.simulated_peak_N[l],
+                100.0 * (r.simulated_peak_N[l] / m.peak_shear_force_N[l] - 1.0),
+                l < loo_error.size() ? (std::to_string(100.0 * loo_error[l]).substr(0, 6) + " %").c_str() : "-");
+  std::printf("\nTable 3 (Mohr-Coulomb on %.4e m^2)\n%-22s %12s %12s\n", opt.area_m2, "", "measured", "calibrated");
+  std::printf("%-22s %12.4g %12.4g\n%-22s %12.2f %12.2f\n", "cohesion [Pa]", mc_meas.cohesion_Pa, mc_sim.cohesion_Pa,
+              "friction angle [deg]", mc_meas.friction_angle_deg, mc_sim.friction_angle_deg);
+  std::printf("(bond area pi R_B^2 = %.3g m^2 against the smallest sphere's cross-section %.3g m^2)\n",
+              dem::pi * r.bond_radius_m.value * r.bond_radius_m.value, dem::pi * cfg.box.radius_min * cfg.box.radius_min);
+  std::printf("%zu shear tests run\n", sim.tests_run());
+
+  if (!o.out.empty()) {
+    fs::create_directories(o.out);
+    dem::io::SeriesConfig cal = cfg;
+    cal.box = r.calibrated;
+    cal.box.seed = cfg.box.seed;
+    dem::io::write_atomic((fs::path(o.out) / "calibrated.toml").string(), dem::io::to_toml(cal));
+    json jl = json::array();
+    for (std::size_t l = 0; l < loads.size(); ++l) {
+      std::vector<double> per;
+      for (const auto& p : r.simulated_peak_per_packing_N) per.push_back(p[l]);
+      jl.push_back({{"normal_load_N", loads[l]},
+                    {"peak_shear_force_N", r.simulated_peak_N[l]},
+                    {"peak_per_seed_N", per},
+                    {"measured_peak_shear_force_N", m.peak_shear_force_N[l]},
+                    {"relative_error", r.simulated_peak_N[l] / m.peak_shear_force_N[l] - 1.0}});
+    }
+    json summary = {
+        {"version", "0.1.0"},
+        {"loads", jl},
+        {"mohr_coulomb", {{"cohesion_Pa", mc_sim.cohesion_Pa}, {"friction_angle_deg", mc_sim.friction_angle_deg},
+                          {"r_squared", mc_sim.r_squared}, {"area_m2", mc_sim.area_m2}, {"intercept_N", mc_sim.intercept_N},
+                          {"slope", mc_sim.slope}}},
+        {"measured_mohr_coulomb", {{"cohesion_Pa", mc_meas.cohesion_Pa}, {"friction_angle_deg", mc_meas.friction_angle_deg}}},
+        {"calibration",
+         {{"shear_modulus_Pa", estimate_json(r.shear_modulus_Pa)},
+          {"shear_modulus_fitted", r.shear_modulus_fitted},
+          {"bond_radius_m", estimate_json(r.bond_radius_m)},
+          {"bond_shear_strength_Pa", r.bond_shear_strength_Pa},
+          {"bond_normal_strength_Pa", r.bond_normal_strength_Pa},
+          {"bond_stiffness_Pa_m", r.bond_stiffness_Pa_m},
+          {"stretch_allowance_m", r.stretch_allowance_m},
+          {"contact_radius_factor", r.contact_radius_factor},
+          {"friction_particle", r.friction_particle},
+          {"friction_fitted", r.friction_fitted},
+          {"fit", o.fit},
+          {"seeds", opt.seeds},
+          {"leave_one_out_relative_error", loo_error},
+          {"steps", r.log},
+          {"shear_tests_run", sim.tests_run()}}}};
+    dem::io::write_atomic((fs::path(o.out) / "summary.json").string(), summary.dump(2) + "\n");
+    std::printf("wrote %s/calibrated.toml and summary.json\n", o.out.c_str());
+  }
+  return 0;
+}
+}  // namespace
+
+Runner add_calibrate(CLI::App& app) {
+  auto o = std::make_shared<CalibrateOptions>();
+  CLI::App* sub = app.add_subcommand("calibrate", "Calibrate the bond model to measured direct shear data (paper's steps 1-5)");
+  sub->add_option("--measured", o->measured,
+                  "CSV: normal_load_N,peak_shear_force_N or normal_load_N,displacement_m,shear_force_N[,dilation_m]")
+      ->required();
+  sub->add_option("--config", o->config, "Base TOML configuration (default: the paper's)");
+  sub->add_option("--set", o->sets, "Override a key of the base (repeatable)");
+  sub->add_option("--out", o->out, "Write DIR/calibrated.toml and DIR/summary.json");
+  sub->add_option("--fit", o->fit, "Step 5: least_squares (all loads, default) or one_load");
+  sub->add_option("--fit-load", o->fit_load, "Step 5 with --fit one_load: the load [N] (default the lowest)");
+  sub->add_option("--packings", o->packings, "Packings every probe runs (seeds base+100 ...; default 2)");
+  sub->add_flag("--fit-friction", o->fit_friction, "Step 6: also fit the ball-ball friction to the envelope's slope");
+  sub->add_flag("!--no-leave-one-out", o->leave_one_out, "Skip the leave-one-load-out predictions");
+  return [sub, o] { return sub->parsed() ? run_calibrate(*o) : -1; };
+}
+
+}  // namespace shearbox

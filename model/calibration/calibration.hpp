@@ -1,0 +1,123 @@
+#pragma once
+// The paper's five-step calibration of the bonded-sphere model to direct shear data (Kotrocz &
+// Kerenyi 2016, "Development of the 3D discrete element model", Steps 1-5), plus an optional step 6.
+//   1. shear modulus G (Poisson ratio held) so that the simulated initial gradient of the shear
+//      force-displacement curve at the lowest load matches the measured one (curves only);
+//   2. bond shear strength = the measured cohesion (OLS of the measured peaks on the shear area),
+//      bond normal strength = 2 x that;
+//   3. contact radius = the configured multiple of the radius;
+//   4. bond stiffness S_n = S_t = tau_c / du, du measured on the sample at bond formation (Eq. 11,
+//      see bond_stretch_allowance);
+//   5. bond radius by a bracketing root finder (GSL Brent) so that the simulated peak matches the
+//      measured peak at one load, or by a bracketing minimiser (GSL Brent) of the squared peak
+//      errors over all loads;
+//   6. (beyond the paper, optional) the ball-ball friction coefficient from the envelope's slope.
+// Every probe runs the same packings (common random numbers), so the root finders see a smooth
+// function of the parameter; each packing is also calibrated on its own, and the spread of those
+// values gives the reported 95 % interval.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "experiments/shear_box.hpp"
+
+namespace dem::calibration {
+
+struct MeasuredCurve {
+  double normal_load_N = 0.0;
+  std::vector<double> displacement_m, shear_force_N;
+};
+struct Measured {
+  std::vector<double> normal_loads_N, peak_shear_force_N;
+  std::vector<MeasuredCurve> curves;  // empty: peaks only
+};
+
+// Step 4 (Eq. 11): du = 2 R_contact - NO. Read here per bond as the stretch the pair can take before
+// its contact radii stop overlapping, Rc_i + Rc_j - |x_i - x_j| at formation, averaged over the
+// intact bonds (with equal radii this is 2 Rc - NO, NO the mean centre distance). [m]
+double bond_stretch_allowance(const System& s);
+
+// Least-squares slope of F against x over 0 <= x <= x_max (the initial gradient of Step 1). [N/m]
+double initial_gradient(const std::vector<double>& x, const std::vector<double>& f, double x_max);
+
+// A value with a 95 % interval: mean of per-packing values +- t(0.975, n-1) sd sqrt(1 + 1/n)
+// (a prediction interval: it covers the packing-to-packing scatter, not only the mean's error).
+struct Estimate {
+  double value = 0.0, lo = 0.0, hi = 0.0;
+  std::vector<double> per_packing;
+};
+Estimate estimate_over_packings(const std::vector<double>& values);
+
+// How the calibration runs the DEM (it never runs it another way). An implementation may run
+// independent tests in parallel and cache settled samples; ParallelSimulator does both.
+struct Curve {
+  std::vector<double> displacement_m, shear_force_N;
+};
+class Simulator {
+ public:
+  virtual ~Simulator() = default;
+  // The prepared (settled, bonded as configured) sample of a configuration; c.seed is the packing.
+  virtual Sample sample(const ShearBoxConfig& c) = 0;
+  // For every configuration (a packing) and every load: the shear force against displacement.
+  virtual std::vector<std::vector<Curve>> shear(const std::vector<ShearBoxConfig>& packings,
+                                                const std::vector<double>& loads) = 0;
+};
+
+// Runs the tests of one call on `threads` threads (one OpenMP thread each); keeps the settled,
+// unbonded sample of every (seed, shear modulus, contact radius, friction) it has prepared, so that
+// probes that change only the bonds do not settle again. Results do not depend on `threads`.
+class ParallelSimulator : public Simulator {
+ public:
+  explicit ParallelSimulator(int threads) : threads_(threads) {}
+  Sample sample(const ShearBoxConfig& c) override;
+  std::vector<std::vector<Curve>> shear(const std::vector<ShearBoxConfig>& packings,
+                                        const std::vector<double>& loads) override;
+  std::size_t tests_run() const { return tests_; }
+
+ private:
+  const Sample& settled(const ShearBoxConfig& c);
+  int threads_;
+  std::vector<std::pair<std::string, Sample>> cache_;
+  std::size_t tests_ = 0;
+};
+
+struct Options {
+  std::vector<unsigned> seeds{101, 102};  // packings the calibration uses
+  std::string fit = "least_squares";     // step 5: "least_squares" over all loads, or "one_load"
+  double fit_load_N = 0.0;               // for "one_load": the load (0 = the lowest)
+  double area_m2 = 0.0;                  // shear area of the cohesion (step 2)
+  double gradient_range_m = 1e-3;        // step 1: displacement range of the initial gradient
+  double shear_modulus_min = 2e5, shear_modulus_max = 5e7;  // step 1 bracket [Pa]
+  double bond_radius_min_factor = 0.05, bond_radius_max_factor = 1.5;  // step 5 bracket x radius_min
+  int peak_window = 5;                   // moving-average window of the peak (as the series)
+  bool fit_friction = false;             // step 6
+  double tolerance = 0.01;               // relative tolerance of the root finders
+  int max_iterations = 30;
+  // Steps 1 and 5 depend on each other (the gradient on the bonds, the peaks on the stiffness): with
+  // curves they are alternated this many times, each starting from the other's latest value.
+  int rounds = 2;
+};
+
+struct Result {
+  Estimate shear_modulus_Pa, bond_radius_m;
+  double bond_shear_strength_Pa = 0.0, bond_normal_strength_Pa = 0.0, contact_radius_factor = 0.0;
+  double bond_stiffness_Pa_m = 0.0, stretch_allowance_m = 0.0;
+  double friction_particle = 0.0;
+  bool shear_modulus_fitted = false, friction_fitted = false;
+  std::vector<double> simulated_peak_N;  // of the calibrated model, mean over the packings
+  std::vector<std::vector<double>> simulated_peak_per_packing_N;
+  std::vector<std::string> log;          // what each step did, in order
+  ShearBoxConfig calibrated;
+};
+
+// A calibration that cannot proceed (no bracket, too few loads, ...): the message says why, with values.
+struct CalibrationError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+Result calibrate(const Measured& m, const ShearBoxConfig& base, const Options& o, Simulator& sim);
+
+// The peak of a curve as the series defines it (maximum of the centred moving average).
+double curve_peak(const Curve& c, int window);
+
+}  // namespace dem::calibration

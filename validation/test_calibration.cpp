@@ -1,0 +1,154 @@
+// The calibration procedure (model/calibration) against a simulator with a known closed form, so that
+// the truth is exact: the initial gradient is k G (1 + e_s) and the peak c0 + L tan(phi) + b R_B^2 (1 + e_s)
+// for packing s (e_s a fixed packing-to-packing scatter), as the DEM's trends are. The calibration must
+// find G and R_B back from curves made with known values, report intervals that contain them, and
+// reproduce the measured peaks; with peaks only it must keep the configured G and say so.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "calibration/calibration.hpp"
+
+using namespace dem;
+using namespace dem::calibration;
+
+namespace {
+constexpr double k_gradient = 0.01;   // [N/m per Pa]: gradient = k G
+constexpr double c0 = 20.0, tan_phi = 0.3, b_bond = 4e7;  // peak = c0 + tan_phi L + b R_B^2 [N]
+
+double scatter(unsigned seed) { return 0.03 * std::sin(1.7 * seed); }  // a fixed +-3 % per packing
+
+class ClosedFormSimulator : public Simulator {
+ public:
+  Sample sample(const ShearBoxConfig& c) override {
+    // Two bonded spheres whose contact radii overlap by 1e-3 m: the stretch allowance is exactly that.
+    Sample s;
+    const int m = s.system.materials.add(c.soil);
+    s.system.particles.add(Vec3::Zero(), 0.003, c.soil.density, m, Vec3::Zero(), Vec3::Zero(), 0.004);
+    s.system.particles.add(Vec3(0.007, 0, 0), 0.003, c.soil.density, m, Vec3::Zero(), Vec3::Zero(), 0.004);
+    add_bond(s.system.bonds, s.system.particles, 0, 1, c.bond);
+    return s;
+  }
+  std::vector<std::vector<Curve>> shear(const std::vector<ShearBoxConfig>& packings,
+                                        const std::vector<double>& loads) override {
+    std::vector<std::vector<Curve>> out;
+    for (const auto& c : packings) {
+      std::vector<Curve> per_load;
+      const double e = scatter(c.seed);
+      for (double L : loads) {
+        const double peak = (c0 + tan_phi * L + b_bond * c.bond.radius * c.bond.radius) * (1.0 + e);
+        const double k = k_gradient * c.soil.shear_modulus() * (1.0 + e) * (1.0 + 0.002 * L);
+        Curve cv;
+        for (int n = 0; n <= 400; ++n) {
+          const double x = c.shear_distance * n / 400.0;
+          cv.displacement_m.push_back(x);
+          cv.shear_force_N.push_back(std::min(k * x, peak));
+        }
+        per_load.push_back(cv);
+      }
+      out.push_back(per_load);
+      ++runs;
+    }
+    return out;
+  }
+  int runs = 0;
+};
+
+Measured measured_from(ClosedFormSimulator& sim, const ShearBoxConfig& truth, const std::vector<double>& loads,
+                       bool curves) {
+  Measured m;
+  m.normal_loads_N = loads;
+  const auto c = sim.shear({truth}, loads);
+  for (std::size_t l = 0; l < loads.size(); ++l) {
+    m.peak_shear_force_N.push_back(curve_peak(c[0][l], 1));
+    if (curves) m.curves.push_back({loads[l], c[0][l].displacement_m, c[0][l].shear_force_N});
+  }
+  return m;
+}
+}  // namespace
+
+TEST_CASE("calibration pieces: gradient, interval, stretch allowance", "[validation]") {
+  CHECK(initial_gradient({0, 1e-4, 2e-4, 3e-4, 5e-3}, {0, 5, 10, 15, 1}, 1e-3) == Approx(5e4));
+  const Estimate e = estimate_over_packings({1.0, 2.0, 3.0});
+  CHECK(e.value == Approx(2.0));
+  // t(0.975, 2) = 4.3027, sd = 1, sqrt(1 + 1/3): half width 4.968
+  CHECK(e.hi - e.value == Approx(4.3027 * std::sqrt(4.0 / 3.0)).epsilon(1e-4));
+  ClosedFormSimulator sim;
+  ShearBoxConfig c;
+  CHECK(bond_stretch_allowance(sim.sample(c).system) == Approx(1e-3));
+}
+
+TEST_CASE("calibration recovers a known shear modulus and bond radius from curves", "[validation]") {
+  ClosedFormSimulator sim;
+  ShearBoxConfig truth;
+  truth.shear_distance = 8e-3;
+  truth.seed = 900;  // the truth's packing: not one the calibration uses
+  truth.bond.radius = 1.7e-3;
+  truth.soil.young_modulus = 2.0 * 4.1e6 * 1.3;  // G = 4.1 MPa
+  const std::vector<double> loads{200, 400, 600};
+  const Measured m = measured_from(sim, truth, loads, true);
+
+  ShearBoxConfig base;  // Table 1: G = 2.88 MPa, R_B = 1.2 mm
+  base.shear_distance = 8e-3;
+  Options o;
+  o.seeds = {101, 102, 103, 104};
+  o.area_m2 = 3.217e-3;
+  o.gradient_range_m = 1e-3;
+  for (const std::string fit : {"least_squares", "one_load"}) {
+    o.fit = fit;
+    const Result r = calibrate(m, base, o, sim);
+    INFO(fit);
+    for (const auto& line : r.log) INFO(line);
+    CHECK(r.shear_modulus_fitted);
+    CHECK(r.shear_modulus_Pa.value == Approx(4.1e6).epsilon(0.05));
+    CHECK(r.bond_radius_m.value == Approx(1.7e-3).epsilon(0.05));
+    CHECK(r.shear_modulus_Pa.lo <= 4.1e6);
+    CHECK(r.shear_modulus_Pa.hi >= 4.1e6);
+    CHECK(r.bond_radius_m.lo <= 1.7e-3);
+    CHECK(r.bond_radius_m.hi >= 1.7e-3);
+    // ... and the intervals are informative: the +-3 % packing scatter, not the whole bracket.
+    CHECK(r.shear_modulus_Pa.hi - r.shear_modulus_Pa.lo < 0.3 * 4.1e6);
+    CHECK(r.bond_radius_m.hi - r.bond_radius_m.lo < 0.3 * 1.7e-3);
+    CHECK(r.bond_radius_m.per_packing.size() == 4);
+    CHECK(r.bond_shear_strength_Pa > 0.0);
+    CHECK(r.bond_normal_strength_Pa == Approx(2.0 * r.bond_shear_strength_Pa));
+    CHECK(r.bond_stiffness_Pa_m == Approx(r.bond_shear_strength_Pa / 1e-3));
+    for (std::size_t l = 0; l < loads.size(); ++l) CHECK(r.simulated_peak_N[l] == Approx(m.peak_shear_force_N[l]).epsilon(0.05));
+  }
+}
+
+TEST_CASE("calibration with peaks only keeps the configured shear modulus", "[validation]") {
+  ClosedFormSimulator sim;
+  ShearBoxConfig truth;
+  truth.bond.radius = 2.2e-3;
+  truth.seed = 900;
+  const Measured m = measured_from(sim, truth, {200, 400, 600}, false);
+  ShearBoxConfig base;
+  Options o;
+  o.area_m2 = 3.217e-3;
+  o.seeds = {101, 102, 103};
+  const Result r = calibrate(m, base, o, sim);
+  CHECK_FALSE(r.shear_modulus_fitted);
+  CHECK(r.shear_modulus_Pa.value == Approx(base.soil.shear_modulus()));
+  CHECK(r.bond_radius_m.value == Approx(2.2e-3).epsilon(0.05));
+  bool said = false;
+  for (const auto& line : r.log) said = said || line.find("peaks only") != std::string::npos;
+  CHECK(said);
+}
+
+TEST_CASE("calibration refuses what it cannot fit, saying why", "[validation]") {
+  ClosedFormSimulator sim;
+  ShearBoxConfig base;
+  Options o;
+  o.area_m2 = 3.217e-3;
+  Measured one;
+  one.normal_loads_N = {200};
+  one.peak_shear_force_N = {150};
+  CHECK_THROWS_WITH(calibrate(one, base, o, sim), Catch::Contains("at least 2 normal loads"));
+  // Peaks far above anything a bond radius in the bracket can give: no bracket, and the message says so.
+  Measured high;
+  high.normal_loads_N = {200, 400};
+  high.peak_shear_force_N = {5000, 5100};
+  o.fit = "one_load";
+  CHECK_THROWS_WITH(calibrate(high, base, o, sim), Catch::Contains("no root in the bracket"));
+}
