@@ -20,3 +20,8 @@ add_test(NAME "series: killed or interrupted and resumed gives bit-identical res
                  ${PROJECT_SOURCE_DIR}/data/golden/small.toml ${CMAKE_CURRENT_BINARY_DIR}/kill_and_resume)
 set_tests_properties("series: killed or interrupted and resumed gives bit-identical results" PROPERTIES
                      LABELS "validation;reliability" TIMEOUT 600)
+add_test(NAME "calibrate: killed and resumed gives the same calibration"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/kill_and_resume_calibrate.sh $<TARGET_FILE:shearbox>
+                 ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/kill_and_resume_calibrate)
+set_tests_properties("calibrate: killed and resumed gives the same calibration" PROPERTIES
+                     LABELS "validation;reliability" TIMEOUT 900)

@@ -1,7 +1,11 @@
 // `shearbox calibrate`: the paper's five-step calibration (model/calibration) on measured direct
 // shear data, with the report in the layout of the paper's Tables 1-3 and leave-one-load-out errors.
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -23,11 +27,88 @@ namespace shearbox {
 namespace {
 
 struct CalibrateOptions {
-  std::string measured, config, out, fit = "least_squares";
+  std::string measured, config, out, resume, fit = "least_squares";
   std::vector<std::string> sets;
   double fit_load = 0.0;
   int packings = 2;
   bool fit_friction = false, leave_one_out = true;
+};
+
+// SIGINT / SIGTERM: running tests stop at a consistent point; the journal keeps the finished ones.
+std::atomic<bool> calibrate_stop{false};
+extern "C" void calibrate_request_stop(int) { calibrate_stop.store(true); }
+
+// The probe journal: every finished shear test of the calibration is kept in DIR/probes/ under the
+// hash of its full configuration and load (the text is stored too and compared on reuse). A rerun of
+// the same command on the same DIR (or --resume DIR) replays the deterministic probe sequence and
+// finds each finished test there instead of running it again, so it ends with the same numbers.
+class JournalSimulator : public dem::calibration::Simulator {
+ public:
+  JournalSimulator(dem::calibration::Simulator& inner, fs::path dir, dem::io::SeriesConfig base)
+      : inner_(inner), dir_(std::move(dir)), base_(std::move(base)) {
+    fs::create_directories(dir_);
+  }
+  dem::Sample sample(const dem::ShearBoxConfig& c) override { return inner_.sample(c); }
+  std::vector<std::vector<dem::calibration::Curve>> shear(const std::vector<dem::ShearBoxConfig>& packings,
+                                                          const std::vector<double>& loads) override {
+    std::vector<std::vector<dem::calibration::Curve>> out(packings.size(), std::vector<dem::calibration::Curve>(loads.size()));
+    bool all = true;
+    for (std::size_t p = 0; p < packings.size(); ++p)
+      for (std::size_t l = 0; l < loads.size(); ++l) all = read(key(packings[p], loads[l]), out[p][l]) && all;
+    if (all) {
+      reused_ += packings.size() * loads.size();
+      return out;
+    }
+    out = inner_.shear(packings, loads);
+    for (std::size_t p = 0; p < packings.size(); ++p)
+      for (std::size_t l = 0; l < loads.size(); ++l) write(key(packings[p], loads[l]), out[p][l]);
+    return out;
+  }
+  std::size_t reused() const { return reused_; }
+
+ private:
+  std::string key(const dem::ShearBoxConfig& c, double load) const {
+    dem::io::SeriesConfig s = base_;
+    s.box = c;
+    std::ostringstream o;
+    o.precision(17);
+    o << dem::io::to_toml(s) << "\n# load " << load << "\n";
+    return o.str();
+  }
+  fs::path file(const std::string& k) const {
+    std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+    for (unsigned char ch : k) h = (h ^ ch) * 1099511628211ull;
+    char name[32];
+    std::snprintf(name, sizeof name, "%016llx.csv", static_cast<unsigned long long>(h));
+    return dir_ / name;
+  }
+  bool read(const std::string& k, dem::calibration::Curve& c) const {
+    std::ifstream in(file(k));
+    if (!in) return false;
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string marker = "\n#end-of-key\n";
+    const auto split = text.find(marker);
+    if (split == std::string::npos || text.substr(0, split) != k) return false;
+    std::istringstream rows(text.substr(split + marker.size()));
+    double x, f;
+    char comma;
+    while (rows >> x >> comma >> f) {
+      c.displacement_m.push_back(x);
+      c.shear_force_N.push_back(f);
+    }
+    return !c.displacement_m.empty();
+  }
+  void write(const std::string& k, const dem::calibration::Curve& c) const {
+    std::ostringstream o;
+    o.precision(17);
+    o << k << "\n#end-of-key\n";
+    for (std::size_t n = 0; n < c.displacement_m.size(); ++n) o << c.displacement_m[n] << ',' << c.shear_force_N[n] << '\n';
+    dem::io::write_atomic(file(k).string(), o.str());
+  }
+  dem::calibration::Simulator& inner_;
+  fs::path dir_;
+  dem::io::SeriesConfig base_;
+  std::size_t reused_ = 0;
 };
 
 dem::calibration::Measured to_measured(const dem::io::MeasuredData& d) {
@@ -53,7 +134,34 @@ json estimate_json(const dem::calibration::Estimate& e) {
   return {{"value", e.value}, {"ci95", {e.lo, e.hi}}, {"per_packing", e.per_packing}};
 }
 
-int run_calibrate(const CalibrateOptions& o) {
+json options_json(const CalibrateOptions& o) {
+  return {{"measured", fs::absolute(o.measured).string()}, {"config", o.config.empty() ? "" : fs::absolute(o.config).string()},
+          {"set", o.sets}, {"fit", o.fit}, {"fit_load", o.fit_load}, {"packings", o.packings},
+          {"fit_friction", o.fit_friction}, {"leave_one_out", o.leave_one_out}};
+}
+
+int run_calibrate(CalibrateOptions o) {
+  if (!o.resume.empty()) {  // the command as it was first given, from DIR/command.json
+    std::ifstream in(fs::path(o.resume) / "command.json");
+    if (!in) {
+      std::cerr << "shearbox calibrate: --resume " << o.resume << ": no command.json there (was it a --out of calibrate?)\n";
+      return 2;
+    }
+    const json j = json::parse(in, nullptr, false);
+    if (j.is_discarded()) {
+      std::cerr << "shearbox calibrate: --resume " << o.resume << ": command.json is not valid JSON\n";
+      return 2;
+    }
+    o.measured = j.value("measured", "");
+    o.config = j.value("config", "");
+    o.sets = j.value("set", std::vector<std::string>{});
+    o.fit = j.value("fit", "least_squares");
+    o.fit_load = j.value("fit_load", 0.0);
+    o.packings = j.value("packings", 2);
+    o.fit_friction = j.value("fit_friction", false);
+    o.leave_one_out = j.value("leave_one_out", true);
+    o.out = o.resume;
+  }
   dem::io::SeriesConfig cfg;
   dem::calibration::Measured m;
   dem::calibration::Options opt;
@@ -75,7 +183,17 @@ int run_calibrate(const CalibrateOptions& o) {
   opt.area_m2 = dem::io::shear_area(cfg);
   opt.peak_window = cfg.peak_window;
   opt.fit_friction = o.fit_friction;
-  dem::calibration::ParallelSimulator sim(cfg.threads);
+  calibrate_stop.store(false);
+  std::signal(SIGINT, calibrate_request_stop);
+  std::signal(SIGTERM, calibrate_request_stop);
+  dem::calibration::ParallelSimulator dem_sim(cfg.threads, &calibrate_stop);
+  std::unique_ptr<JournalSimulator> journal;
+  if (!o.out.empty()) {
+    fs::create_directories(o.out);
+    dem::io::write_atomic((fs::path(o.out) / "command.json").string(), options_json(o).dump(2) + "\n");
+    journal = std::make_unique<JournalSimulator>(dem_sim, fs::path(o.out) / "probes", cfg);
+  }
+  dem::calibration::Simulator& sim = journal ? static_cast<dem::calibration::Simulator&>(*journal) : dem_sim;
   const auto& loads = m.normal_loads_N;
   std::printf("shearbox calibrate: %zu loads (%s), %d packing(s) (seeds %u ...), step 5 by %s\n", loads.size(),
               m.curves.empty() ? "peaks only" : "curves", o.packings, opt.seeds.front(), o.fit.c_str());
@@ -97,6 +215,11 @@ int run_calibrate(const CalibrateOptions& o) {
           pk += dem::calibration::curve_peak(per[0], opt.peak_window) / double(packs.size());
         loo_error.push_back(pk / m.peak_shear_force_N[l] - 1.0);
       }
+  } catch (const dem::Interrupted&) {
+    std::cerr << "shearbox calibrate: interrupted; the finished tests are kept"
+              << (o.out.empty() ? " only with --out" : " in " + o.out + "/probes. Continue with\n  shearbox calibrate --resume " + o.out)
+              << "\n";
+    return 130;
   } catch (const std::exception& e) {
     std::cerr << "shearbox calibrate: " << e.what() << "\n";
     return 1;
@@ -134,7 +257,8 @@ int run_calibrate(const CalibrateOptions& o) {
               "friction angle [deg]", mc_meas.friction_angle_deg, mc_sim.friction_angle_deg);
   std::printf("(bond area pi R_B^2 = %.3g m^2 against the smallest sphere's cross-section %.3g m^2)\n",
               dem::pi * r.bond_radius_m.value * r.bond_radius_m.value, dem::pi * cfg.box.radius_min * cfg.box.radius_min);
-  std::printf("%zu shear tests run\n", sim.tests_run());
+  std::printf("%zu shear tests run, %zu taken from the probe journal\n", dem_sim.tests_run(),
+              journal ? journal->reused() : std::size_t{0});
 
   if (!o.out.empty()) {
     fs::create_directories(o.out);
@@ -174,7 +298,7 @@ int run_calibrate(const CalibrateOptions& o) {
           {"seeds", opt.seeds},
           {"leave_one_out_relative_error", loo_error},
           {"steps", r.log},
-          {"shear_tests_run", sim.tests_run()}}}};
+          {"shear_tests_run", dem_sim.tests_run()}}}};
     dem::io::write_atomic((fs::path(o.out) / "summary.json").string(), summary.dump(2) + "\n");
     std::printf("wrote %s/calibrated.toml and summary.json\n", o.out.c_str());
   }
@@ -185,9 +309,11 @@ int run_calibrate(const CalibrateOptions& o) {
 Runner add_calibrate(CLI::App& app) {
   auto o = std::make_shared<CalibrateOptions>();
   CLI::App* sub = app.add_subcommand("calibrate", "Calibrate the bond model to measured direct shear data (paper's steps 1-5)");
-  sub->add_option("--measured", o->measured,
-                  "CSV: normal_load_N,peak_shear_force_N or normal_load_N,displacement_m,shear_force_N[,dilation_m]")
-      ->required();
+  auto* measured = sub->add_option("--measured", o->measured,
+                                   "CSV: normal_load_N,peak_shear_force_N or normal_load_N,displacement_m,shear_force_N[,dilation_m]");
+  sub->add_option("--resume", o->resume,
+                  "Continue the calibration whose --out was DIR (its command.json); finished tests are not rerun")
+      ->excludes(measured);
   sub->add_option("--config", o->config, "Base TOML configuration (default: the paper's)");
   sub->add_option("--set", o->sets, "Override a key of the base (repeatable)");
   sub->add_option("--out", o->out, "Write DIR/calibrated.toml and DIR/summary.json");
@@ -196,7 +322,14 @@ Runner add_calibrate(CLI::App& app) {
   sub->add_option("--packings", o->packings, "Packings every probe runs (seeds base+100 ...; default 2)");
   sub->add_flag("--fit-friction", o->fit_friction, "Step 6: also fit the ball-ball friction to the envelope's slope");
   sub->add_flag("!--no-leave-one-out", o->leave_one_out, "Skip the leave-one-load-out predictions");
-  return [sub, o] { return sub->parsed() ? run_calibrate(*o) : -1; };
+  return [sub, o, measured] {
+    if (!sub->parsed()) return -1;
+    if (o->resume.empty() && measured->count() == 0) {
+      std::cerr << "shearbox calibrate: --measured FILE.csv is required (or --resume DIR)\n";
+      return 2;
+    }
+    return run_calibrate(*o);
+  };
 }
 
 }  // namespace shearbox

@@ -180,7 +180,7 @@ const Sample& ParallelSimulator::settled(const ShearBoxConfig& c) {
     if (k == key) return s;
   ShearBoxConfig u = c;
   u.bonds_enabled = false;
-  cache_.emplace_back(key, prepare_sample(u));
+  cache_.emplace_back(key, prepare_sample(u, stop_));
   return cache_.back().second;
 }
 
@@ -205,7 +205,7 @@ std::vector<std::vector<Curve>> ParallelSimulator::shear(const std::vector<Shear
   pool(threads_, missing.size(), [&](std::size_t k) {
     ShearBoxConfig u = packings[missing[k]];
     u.bonds_enabled = false;
-    fresh[k] = prepare_sample(u);
+    fresh[k] = prepare_sample(u, stop_);
   });
   for (std::size_t k = 0; k < missing.size(); ++k) cache_.emplace_back(settle_key(packings[missing[k]]), std::move(fresh[k]));
   std::vector<Sample> samples;
@@ -213,7 +213,11 @@ std::vector<std::vector<Curve>> ParallelSimulator::shear(const std::vector<Shear
   std::vector<std::vector<Curve>> out(packings.size(), std::vector<Curve>(loads.size()));
   pool(threads_, packings.size() * loads.size(), [&](std::size_t job) {
     const std::size_t p = job / loads.size(), l = job % loads.size();
-    const ShearResult r = run_shear_test(samples[p], packings[p], loads[l]);
+    ShearTestState st = start_shear_test(samples[p], packings[p], loads[l]);
+    ShearHooks hooks;
+    hooks.stop = stop_;
+    continue_shear_test(st, packings[p], hooks);
+    const ShearResult& r = st.result;
     Curve& c = out[p][l];
     for (const auto& q : r.records) {
       c.displacement_m.push_back(q.shear_displacement_m);

@@ -15,6 +15,7 @@
 // Every probe runs the same packings (common random numbers), so the root finders see a smooth
 // function of the parameter; each packing is also calibrated on its own, and the spread of those
 // values gives the reported 95 % interval.
+#include <atomic>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -68,7 +69,8 @@ class Simulator {
 // probes that change only the bonds do not settle again. Results do not depend on `threads`.
 class ParallelSimulator : public Simulator {
  public:
-  explicit ParallelSimulator(int threads) : threads_(threads) {}
+  // stop: when it becomes true, running tests throw Interrupted (nullptr: never).
+  explicit ParallelSimulator(int threads, const std::atomic<bool>* stop = nullptr) : threads_(threads), stop_(stop) {}
   Sample sample(const ShearBoxConfig& c) override;
   std::vector<std::vector<Curve>> shear(const std::vector<ShearBoxConfig>& packings,
                                         const std::vector<double>& loads) override;
@@ -77,6 +79,7 @@ class ParallelSimulator : public Simulator {
  private:
   const Sample& settled(const ShearBoxConfig& c);
   int threads_;
+  const std::atomic<bool>* stop_;
   std::vector<std::pair<std::string, Sample>> cache_;
   std::size_t tests_ = 0;
 };
