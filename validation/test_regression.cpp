@@ -50,9 +50,17 @@ TEST_CASE("golden shear-box time series", "[regression]") {
   }
   CHECK_THROWS_WITH(dem::io::load_sample(file, nullptr), Catch::Contains("truncated") || Catch::Contains("corrupt"));
   std::filesystem::remove(file);
+}
 
-  // A test checkpointed at an arbitrary step in each phase, saved, reloaded and continued gives the
-  // uninterrupted records bit for bit (the in-process half of the kill-and-resume test).
+// The in-process half of the kill-and-resume test (label validation; the sanitizer run keeps to the
+// golden run above): a test checkpointed at a step in each phase, saved, reloaded and continued gives
+// the uninterrupted records bit for bit.
+TEST_CASE("a checkpointed, reloaded and continued shear test gives the same bits", "[validation]") {
+  const std::string dir = std::string(SHEARBOX_DATA_DIR) + "/golden/";
+  const auto cfg = dem::io::read_series(dem::io::parse_toml(dir + "small.toml"));
+  const dem::Sample s = dem::prepare_sample(cfg.box);
+  const dem::ShearResult r = dem::run_shear_test(s, cfg.box, cfg.normal_loads.at(0));
+  const std::string file = (std::filesystem::temp_directory_path() / "shearbox_checkpoint.state").string();
   for (const std::uint64_t at : {std::uint64_t{1234}, std::uint64_t{9000}}) {
     dem::ShearTestState st = dem::start_shear_test(s, cfg.box, cfg.normal_loads.at(0));
     std::uint64_t calls = 0;
@@ -86,7 +94,7 @@ TEST_CASE("golden shear-box time series", "[regression]") {
 }
 
 TEST_CASE("guard: a particle outside the rig stops the test, naming the step, the particle and its position",
-          "[regression]") {
+          "[validation]") {
   const std::string dir = std::string(SHEARBOX_DATA_DIR) + "/golden/";
   const auto cfg = dem::io::read_series(dem::io::parse_toml(dir + "small.toml"));
   dem::Sample s = dem::prepare_sample(cfg.box);
