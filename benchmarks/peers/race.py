@@ -45,6 +45,18 @@ def physics(side):
 def wall_modulus_lammps(E, nu):
     return 2*(1 - nu)*E/(1 - nu**2)
 
+# The same observation in both peers: contacts (contact/atom summed, each pair counted twice) and
+# kinetic energy (translational + rotational) every 100 steps; run_peer reads the line of step 100.
+def observe(steps):
+    return f"""compute cnt all contact/atom
+compute csum all reduce sum c_cnt
+compute rke all erotate/sphere
+thermo_style custom step atoms ke c_rke c_csum
+thermo_modify norm no
+thermo 100
+run {steps}
+"""
+
 def lammps_input(data, side, steps):
     p = physics(side)
     E, nu = side["young_modulus"], side["poisson_ratio"]
@@ -76,14 +88,7 @@ fix integ all nve/sphere
 timestep {side['dt']}
 neighbor {side['skin']} bin
 neigh_modify delay 0 every 1 check yes
-compute cnt all contact/atom
-compute csum all reduce sum c_cnt
-compute rke all erotate/sphere
-thermo_style custom step atoms ke c_rke c_csum
-thermo_modify norm no
-thermo 100
-run {steps}
-"""
+{observe(steps)}"""
 
 def liggghts_input(data, side, steps):
     E, nu, e = side["young_modulus"], side["poisson_ratio"], side["restitution"]
@@ -118,14 +123,7 @@ timestep {side['dt']}
 {chr(10).join(walls)}
 {grav}
 fix integr all nve/sphere
-compute cnt all contact/atom
-compute csum all reduce sum c_cnt
-compute rke all erotate/sphere
-thermo_style custom step atoms ke c_rke c_csum
-thermo_modify norm no
-thermo 100
-run {steps}
-"""
+{observe(steps)}"""
 
 def run_peer(cmd, infile, workdir, n, steps):
     out = subprocess.run(cmd + ["-in", infile, "-log", "none", "-echo", "none"], cwd=workdir, capture_output=True,

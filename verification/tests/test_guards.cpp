@@ -17,6 +17,15 @@ System two_spheres() {
   s.settings.guard_interval = 10;
   return s;
 }
+// Runs up to `steps` steps; the message of the guard that stopped the run, or "" if none did.
+std::string guard_message(System& s, std::uint64_t steps) {
+  try {
+    s.run(steps);
+  } catch (const SimulationError& e) {
+    return e.what();
+  }
+  return "";
+}
 }  // namespace
 
 TEST_CASE("guard: a non-finite velocity stops the run naming the particle", "[verification]") {
@@ -37,12 +46,7 @@ TEST_CASE("guard: an overlap above the stated fraction of the radius stops the r
   s.particles.motion[0] = s.particles.motion[1] = Motion::fixed;
   s.particles.v[1] = Vec3(-1.0, 0, 0);  // driven into sphere 0 at 1 m/s
   s.initialise();
-  std::string message;
-  try {
-    s.run(5000);
-  } catch (const SimulationError& e) {
-    message = e.what();
-  }
+  const std::string message = guard_message(s, 5000);
   CHECK_THAT(message, Catch::Contains("contact of particles 0 and 1") && Catch::Contains("overlaps") &&
                           Catch::Contains("0.2 x the smaller radius"));
 }
@@ -110,12 +114,7 @@ TEST_CASE("guard: energy growing without work input (dt above the stable limit) 
   s.settings.dt = 2.5 / std::sqrt(2.0 * K / mass);
   s.settings.guard_interval = 1;
   s.initialise();
-  std::string message;
-  try {
-    s.run(10000);
-  } catch (const SimulationError& e) {
-    message = e.what();
-  }
+  const std::string message = guard_message(s, 10000);
   CHECK_THAT(message, Catch::Contains("energy grew") && Catch::Contains("unstable"));
   CHECK(std::isfinite(s.kinetic_energy()));
 
