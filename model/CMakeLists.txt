@@ -9,6 +9,7 @@ add_library(dem_model
   integrate/system.cpp
   experiments/impact.cpp
   experiments/shear_box.cpp
+  experiments/load_train.cpp
   analysis/mohr_coulomb.cpp
   calibration/calibration.cpp
 )

@@ -19,6 +19,7 @@ add_executable(verification_tests
   tests/test_vtk.cpp
   tests/test_corpus.cpp
   tests/test_threads.cpp
+  tests/test_extensions.cpp
   ${PROJECT_SOURCE_DIR}/benchmarks/workloads.cpp
 )
 target_link_libraries(verification_tests PRIVATE dem_verification dem_io Catch2::Catch2)

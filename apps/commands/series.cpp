@@ -446,7 +446,7 @@ int run_series(const SeriesOptions& o) {
                 100.0 * (peak_mean[l] / paper::measured_peak_N[ref] - 1.0));
   }
   if (nload >= 2) {
-    std::printf("\nTable 3: Mohr-Coulomb (area %.4e m^2, %s box)\n", area, cfg.area == "d60" ? "60 mm" : "64 mm");
+    std::printf("\nTable 3: Mohr-Coulomb (area %.4e m^2, %s box)\n", area, cfg.area == "d60" ? "60 mm" : cfg.area == "box" ? "rig's" : "64 mm");
     std::printf("%-22s %12s %12s %12s\n", "", "paper sim", "measured", "ours");
     std::printf("%-22s %12.4g %12.4g %12.4g   (R^2 %.3f)\n", "cohesion [Pa]", paper::simulated_cohesion_Pa,
                 paper::measured_cohesion_Pa, mc.cohesion_Pa, mc.r_squared);

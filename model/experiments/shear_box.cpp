@@ -107,6 +107,18 @@ void validate(const ShearBoxConfig& c) {
   if (!(c.friction_particle >= 0.0))
     throw std::invalid_argument(bad("contact.friction_particle", c.friction_particle, "must be >= 0"));
   if (!(c.friction_wall >= 0.0)) throw std::invalid_argument(bad("contact.friction_wall", c.friction_wall, "must be >= 0"));
+  if (!(c.settle_shear_modulus >= 0.0))
+    throw std::invalid_argument(bad("protocol.settle_shear_modulus", c.settle_shear_modulus, "must be >= 0 [Pa] (0 = the material's)"));
+  const auto& e = c.extensions;
+  if (!(e.machine_compliance >= 0.0))
+    throw std::invalid_argument(bad("extensions.machine_compliance", e.machine_compliance, "must be >= 0 [N/m] (0 = rigid)"));
+  if (!(e.seating_offset >= 0.0 && e.seating_offset < c.shear_distance))
+    throw std::invalid_argument(bad("extensions.seating_offset", e.seating_offset,
+                                    "must be >= 0 and below protocol.shear_distance [m]"));
+  if (!(e.rolling_resistance >= 0.0 && e.rolling_resistance <= 1.0))
+    throw std::invalid_argument(bad("extensions.rolling_resistance", e.rolling_resistance, "must be in [0, 1]"));
+  if (!(e.box_friction >= 0.0 && e.box_friction <= 1.0))
+    throw std::invalid_argument(bad("extensions.box_friction", e.box_friction, "must be in [0, 1]"));
   if (!(c.fill_porosity > 0.2 && c.fill_porosity < 0.9))
     throw std::invalid_argument(bad("particles.fill_porosity", c.fill_porosity, "must be in (0.2, 0.9)"));
   if (!(c.contact_radius_factor >= 1.0))
@@ -141,13 +153,24 @@ void validate(const ShearBoxConfig& c) {
   }
 }
 
+namespace {
+Material settling_material(const ShearBoxConfig& c) {
+  Material m = c.soil;
+  if (c.settle_shear_modulus > 0.0) m.young_modulus = 2.0 * c.settle_shear_modulus * (1.0 + m.poisson_ratio);
+  return m;
+}
+// The rig's walls: rigid in the contact mixing; their own modulus is the soil's (SPEC §1).
+Material wall_material(const Material& soil) { return {"wall", soil.young_modulus, soil.poisson_ratio, soil.density}; }
+}  // namespace
+
 Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop) {
   validate(c);
   Sample out;
   System& s = out.system;
   s.law = *make_law(c.law, c.tensile);
-  const int soil = s.materials.add(c.soil);
-  const int steel = s.materials.add({"wall", c.soil.young_modulus, c.soil.poisson_ratio, c.soil.density});
+  const Material settle_soil = settling_material(c);
+  const int soil = s.materials.add(settle_soil);
+  const int steel = s.materials.add(wall_material(settle_soil));
   s.materials.set_interaction(soil, soil, {c.restitution, c.friction_particle});
   s.materials.set_interaction(soil, steel, {c.restitution, c.friction_wall});
 
@@ -195,6 +218,7 @@ Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop) {
   s.settings.dt = c.dt;
   s.settings.gravity = Vec3(0, 0, -9.81);
   s.settings.skin = 0.25 * c.radius_min;
+  s.settings.rolling_friction = c.extensions.rolling_resistance;
   s.initialise();
 
   // Settle under gravity until the largest speed is below settle_speed (checked every 100 steps,
@@ -242,6 +266,11 @@ ShearTestState start_shear_test(const Sample& sample, const ShearBoxConfig& c, d
   if (!(load > 0.0)) throw std::invalid_argument(bad("protocol.normal_loads", load, "every load must be > 0 [N]"));
   ShearTestState st;
   st.system = sample.system;
+  if (settling_material(c).young_modulus != c.soil.young_modulus) {  // settled at another G: shear at the material's
+    st.system.materials.set_material(0, c.soil);
+    st.system.materials.set_material(1, wall_material(c.soil));
+    st.system.materials.finalise();
+  }
   st.normal_load_N = load;
   st.result.normal_load_N = load;
   // The disk is lowered to just above the bed; the load ramp starts from there.

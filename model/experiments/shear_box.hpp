@@ -48,12 +48,24 @@ struct ShearBoxConfig {
   double settle_time_max = 1.5;     // cap of the gravity-only settling [s]
   double settle_damping = 20.0;     // rate [1/s] of the explicit damped phase after the cap (0 = none)
   double settle_damping_time_max = 1.5;  // cap of the damped phase [s]
+  // G used while the sample is filled and settled (0 = the material's). The calibration settles all its
+  // probes at the base G, so that probes of another G shear the same packing (common random numbers);
+  // the test itself always runs with the material's G (start_shear_test).
+  double settle_shear_modulus = 0.0;  // [Pa]
   double disk_mass = 0.1;           // [kg] of the loading disk (its weight is not added to the load)
   double load_ramp_time = 0.05, load_hold_time = 0.15;  // [s]
   double shear_speed = 0.83e-3;     // [m/s] (10 x the lab rate)
   double shear_distance = 8e-3;     // [m]
   double record_interval = 0.01;    // [s]
   bool disk_moves_with_ring = true;
+  // Extensions beyond the paper's model (issue 7), each off at 0. rolling_resistance acts in the
+  // contacts from the fill on; the other three act on what the instruments record (load_train.hpp).
+  struct Extensions {
+    double machine_compliance = 0.0;  // [N/m] stiffness k of the shear load train (0 = rigid)
+    double seating_offset = 0.0;      // [m] slack d0 before the ring engages
+    double rolling_resistance = 0.0;  // [-] mu_r between particles (Ai et al. 2011 type A; System::Settings)
+    double box_friction = 0.0;        // [-] ring-on-ring friction: mu_b x the normal load once the ring moves
+  } extensions;
 };
 
 // Throws std::invalid_argument naming the key, the value and the allowed range.

@@ -126,7 +126,7 @@ template <class Law>
 void System::sphere_contacts(const Law& law) {
   const auto& pairs = neighbours_.pairs();
   const std::size_t np = pairs.size();
-  const double dt = settings.dt;
+  const double dt = settings.dt, rolling_friction = settings.rolling_friction;
   const Particles& p = particles;
 #pragma omp parallel for schedule(static) if (parallel_worthwhile(np))
   for (std::size_t k = 0; k < np; ++k) {
@@ -148,6 +148,15 @@ void System::sphere_contacts(const Law& law) {
     pair_f_[k] = c.on_i(s.n);
     pair_ti_[k] = ((p.radius[i] - half) * s.n).cross(c.tangential);
     pair_tj_[k] = ((p.radius[j] - half) * s.n).cross(c.tangential);
+    if (rolling_friction > 0.0 && c.normal > 0.0) {
+      const Vec3 wr = w_pred_[i] - w_pred_[j], roll = wr - wr.dot(s.n) * s.n;
+      const double speed = roll.norm();
+      if (speed > 0.0) {
+        const Vec3 m = (-rolling_friction * s.Rstar * c.normal / speed) * roll;
+        pair_ti_[k] += m;
+        pair_tj_[k] -= m;
+      }
+    }
   }
 }
 

@@ -28,6 +28,10 @@ struct Settings {
   double skin = 0.0;              // Verlet skin [m]; 0 = 0.2 x the smallest radius
   double viscous_damping = 0.0;   // background damping rate c [1/s]: F -= c m v, T -= c I w (off by default)
   bool particle_contacts = true;  // Hertz-Mindlin between particles (tests of bonds alone switch it off)
+  // Rolling resistance between particles, Ai et al. (2011) type A (constant directional torque, the
+  // model of EDEM, whose code the paper used): M_i = -mu_r R* F_n w_r / |w_r|, M_j = -M_i, with w_r the
+  // relative spin w_i - w_j without its twisting part along n. 0 = off (the paper's model).
+  double rolling_friction = 0.0;
   // Two wall contacts of one sphere whose normals are closer than this angle are one physical contact
   // seen by two primitives (a seam or shared edge); only the deeper is kept. 0 disables the merge.
   double wall_merge_angle_deg = 30.0;

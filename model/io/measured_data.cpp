@@ -86,7 +86,8 @@ MeasuredData parse_measured(std::string_view text, const std::string& name) {
       const auto [ptr, ec] = std::from_chars(f.data(), end, v[c]);
       if (f.empty() || ec != std::errc() || ptr != end || !std::isfinite(v[c]))
         throw fail(line_no, "column " + header[c] + " is " + shown(f) + ", not a finite number");
-      const bool may_be_negative = header[c] == "dilation_m";
+      // A curve's force may dip below zero (load-cell zero, noise at the start); a peak may not.
+      const bool may_be_negative = header[c] == "dilation_m" || header[c] == "shear_force_N";
       if (!may_be_negative && v[c] < 0.0)
         throw fail(line_no, "column " + header[c] + " is " + std::string(f) + "; it may not be negative");
     }

@@ -4,7 +4,7 @@
 //   curves: normal_load_N,displacement_m,shear_force_N[,dilation_m]
 // One row per peak, or one row per sample of each curve with the rows of one load together. Loads are
 // > 0 and increase (row by row for peaks, block by block for curves); at least two loads; every value
-// is a finite number, none negative except the dilation (a contraction is negative). Blank lines and
+// is a finite number, none negative except the dilation (a contraction) and a curve's force (a load-cell zero or noise near 0). Blank lines and
 // lines starting with '#' are skipped. Every rejection names the line and the problem.
 #include <stdexcept>
 #include <string>

@@ -61,6 +61,7 @@ settle_speed = 1e-5       # [m/s] settled when the largest particle speed is bel
 settle_time_max = 1.5     # [s] cap of gravity-only settling
 settle_damping = 20.0     # [1/s] explicit damped phase after the cap if not settled (0 = none); reported
 settle_damping_time_max = 1.5  # [s]
+settle_shear_modulus = 0.0     # [Pa] G while filling and settling (0 = material.shear_modulus; calibrate uses the base G)
 disk_mass = 0.1           # [kg] loading disk (its weight is not added to the load)
 load_ramp_time = 0.05     # [s]
 load_hold_time = 0.15     # [s]
@@ -69,10 +70,16 @@ shear_distance = 8e-3     # [m]
 record_interval = 0.01    # [s] time-series sampling
 disk_moves_with_ring = true
 
+[extensions]               # beyond the paper's model, each off at 0 (shearbox diagnose names them)
+machine_compliance = 0.0  # [N/m] stiffness k of the shear load train; recorded displacement = ring's + F/k (0 = rigid)
+seating_offset = 0.0      # [m] slack d0 before the ring engages; recorded displacement = ring's + d0
+rolling_resistance = 0.0  # [-] mu_r, rolling-resistance torque between particles (Ai et al. 2011 type A)
+box_friction = 0.0        # [-] ring-on-ring friction: recorded force = ring's + mu_b x normal load once moving
+
 [series]
 normal_loads = [200.0, 400.0, 600.0]  # [N]
 seeds = 1                 # packings per load: seed, seed + 1, ...
-area = "d64"              # Mohr-Coulomb shear area: "d64" (the stated box) or "d60" (what the paper's Table 3 implies)
+area = "d64"              # Mohr-Coulomb shear area: "d64" (the stated box), "d60" (what the paper's Table 3 implies) or "box" (pi geometry.box_radius^2)
 peak_window = 5           # records in the centred moving average that defines the primary peak
 threads = 2               # loads (and seeds) run in parallel
 
@@ -148,7 +155,7 @@ SeriesConfig read_series(const toml::table& root) {
   b.bond.normal_strength = get_number(bo, "bonds", "normal_strength", b.bond.normal_strength);
   b.bond.shear_strength = get_number(bo, "bonds", "shear_strength", b.bond.shear_strength);
   const auto& pr = section(root, "protocol",
-                           {"dt", "settle_speed", "settle_time_max", "settle_damping", "settle_damping_time_max",
+                           {"dt", "settle_speed", "settle_time_max", "settle_damping", "settle_damping_time_max", "settle_shear_modulus",
                             "disk_mass", "load_ramp_time", "load_hold_time", "shear_speed", "shear_distance",
                             "record_interval", "disk_moves_with_ring"},
                            empty);
@@ -157,6 +164,7 @@ SeriesConfig read_series(const toml::table& root) {
   b.settle_time_max = get_number(pr, "protocol", "settle_time_max", b.settle_time_max);
   b.settle_damping = get_number(pr, "protocol", "settle_damping", b.settle_damping);
   b.settle_damping_time_max = get_number(pr, "protocol", "settle_damping_time_max", b.settle_damping_time_max);
+  b.settle_shear_modulus = get_number(pr, "protocol", "settle_shear_modulus", b.settle_shear_modulus);
   b.disk_mass = get_number(pr, "protocol", "disk_mass", b.disk_mass);
   b.load_ramp_time = get_number(pr, "protocol", "load_ramp_time", b.load_ramp_time);
   b.load_hold_time = get_number(pr, "protocol", "load_hold_time", b.load_hold_time);
@@ -164,6 +172,12 @@ SeriesConfig read_series(const toml::table& root) {
   b.shear_distance = get_number(pr, "protocol", "shear_distance", b.shear_distance);
   b.record_interval = get_number(pr, "protocol", "record_interval", b.record_interval);
   b.disk_moves_with_ring = get_bool(pr, "protocol", "disk_moves_with_ring", b.disk_moves_with_ring);
+  const auto& ex = section(root, "extensions",
+                           {"machine_compliance", "seating_offset", "rolling_resistance", "box_friction"}, empty);
+  b.extensions.machine_compliance = get_number(ex, "extensions", "machine_compliance", b.extensions.machine_compliance);
+  b.extensions.seating_offset = get_number(ex, "extensions", "seating_offset", b.extensions.seating_offset);
+  b.extensions.rolling_resistance = get_number(ex, "extensions", "rolling_resistance", b.extensions.rolling_resistance);
+  b.extensions.box_friction = get_number(ex, "extensions", "box_friction", b.extensions.box_friction);
   const auto& se = section(root, "series", {"normal_loads", "seeds", "area", "peak_window", "threads"}, empty);
   if (const toml::node* n = se.get("normal_loads")) {
     const toml::array* a = n->as_array();
@@ -179,7 +193,7 @@ SeriesConfig read_series(const toml::table& root) {
   if (!(seeds >= 1 && seeds <= 100 && seeds == std::floor(seeds)))
     throw ConfigError("series.seeds = " + num(seeds) + " is not allowed: a whole number in [1, 100]");
   c.seeds = static_cast<int>(seeds);
-  c.area = get_string(se, "series", "area", c.area, {"d64", "d60"});
+  c.area = get_string(se, "series", "area", c.area, {"d64", "d60", "box"});
   const double w = get_number(se, "series", "peak_window", c.peak_window);
   if (!(w >= 1 && w <= 1000 && w == std::floor(w)))
     throw ConfigError("series.peak_window = " + num(w) + " is not allowed: a whole number in [1, 1000]");
@@ -233,10 +247,15 @@ std::string to_toml(const SeriesConfig& c) {
     << "\nshear_strength = " << num(b.bond.shear_strength) << "\n\n[protocol]\ndt = " << num(b.dt)
     << "\nsettle_speed = " << num(b.settle_speed) << "\nsettle_time_max = " << num(b.settle_time_max)
     << "\nsettle_damping = " << num(b.settle_damping) << "\nsettle_damping_time_max = " << num(b.settle_damping_time_max)
+    << "\nsettle_shear_modulus = " << num(b.settle_shear_modulus)
     << "\ndisk_mass = " << num(b.disk_mass) << "\nload_ramp_time = " << num(b.load_ramp_time)
     << "\nload_hold_time = " << num(b.load_hold_time) << "\nshear_speed = " << num(b.shear_speed)
     << "\nshear_distance = " << num(b.shear_distance) << "\nrecord_interval = " << num(b.record_interval)
-    << "\ndisk_moves_with_ring = " << bl(b.disk_moves_with_ring) << "\n\n[series]\nnormal_loads = [";
+    << "\ndisk_moves_with_ring = " << bl(b.disk_moves_with_ring)
+    << "\n\n[extensions]\nmachine_compliance = " << num(b.extensions.machine_compliance)
+    << "\nseating_offset = " << num(b.extensions.seating_offset)
+    << "\nrolling_resistance = " << num(b.extensions.rolling_resistance)
+    << "\nbox_friction = " << num(b.extensions.box_friction) << "\n\n[series]\nnormal_loads = [";
   for (std::size_t k = 0; k < c.normal_loads.size(); ++k) o << (k ? ", " : "") << num(c.normal_loads[k]);
   o << "]\nseeds = " << c.seeds << "\narea = " << s(c.area) << "\npeak_window = " << c.peak_window
     << "\nthreads = " << c.threads << "\n\n[output]\nvtk_interval = " << num(c.vtk_interval) << "\n";
@@ -249,7 +268,10 @@ SeriesConfig load_series(const std::string& file, const std::vector<std::string>
   return read_series(t);
 }
 
-double shear_area(const SeriesConfig& c) { return analysis::circle_area(c.area == "d60" ? 0.060 : 0.064); }
+double shear_area(const SeriesConfig& c) {
+  if (c.area == "box") return analysis::circle_area(2.0 * c.box.box_radius);
+  return analysis::circle_area(c.area == "d60" ? 0.060 : 0.064);
+}
 
 void write_atomic(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp";

@@ -14,7 +14,7 @@ struct SeriesConfig {
   ShearBoxConfig box;
   std::vector<double> normal_loads{200.0, 400.0, 600.0};  // [N]
   int seeds = 1;                 // packings per load (seed, seed + 1, ...)
-  std::string area = "d64";      // shear area for Mohr-Coulomb: "d64" (stated box) or "d60" (what Table 3 implies)
+  std::string area = "d64";      // shear area for Mohr-Coulomb: "d64" (stated box), "d60" (what Table 3 implies), "box" (pi box_radius^2)
   int peak_window = 5;           // records in the centred moving average of the peak
   int threads = 2;               // loads run in parallel on this many threads
   double vtk_interval = 0.0;     // [s] VTK snapshots during the shear (0 = none)

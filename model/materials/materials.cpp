@@ -50,6 +50,8 @@ void MaterialTable::set_interaction(int a, int b, const Interaction& in) {
   interactions_[b * n_ + a] = in;
 }
 
+void MaterialTable::set_material(int i, const Material& m) { materials_.at(i) = m; }
+
 void MaterialTable::finalise() {
   pairs_.assign(n_ * n_, {});
   wall_pairs_.assign(n_ * n_, {});

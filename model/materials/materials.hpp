@@ -50,6 +50,7 @@ double rayleigh_time(const Material& m, double radius);
 class MaterialTable {
  public:
   int add(const Material& m);  // returns the index
+  void set_material(int i, const Material& m);  // replace one (finalise again before the force loop)
   void set_interaction(int a, int b, const Interaction& in);  // symmetric
   const Material& material(int i) const { return materials_.at(i); }
   int size() const { return static_cast<int>(materials_.size()); }
