@@ -12,6 +12,7 @@ add_library(dem_model
   experiments/load_train.cpp
   analysis/mohr_coulomb.cpp
   calibration/calibration.cpp
+  diagnosis/diagnosis.cpp
 )
 target_include_directories(dem_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dem_model PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX GSL::gsl)

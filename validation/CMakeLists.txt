@@ -5,12 +5,24 @@ add_executable(validation_tests
   test_shear_physics.cpp
   test_regression.cpp
   test_calibration.cpp
+  test_calibration_synthetic.cpp
+  test_diagnosis_twin.cpp
 )
 target_link_libraries(validation_tests PRIVATE dem_io Catch2::Catch2)
 target_include_directories(validation_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_compile_definitions(validation_tests PRIVATE SHEARBOX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 include(Catch)
-catch_discover_tests(validation_tests TEST_SPEC "[validation]" PROPERTIES LABELS validation)
+catch_discover_tests(validation_tests TEST_SPEC "[validation]~[synthetic]~[twin]" PROPERTIES LABELS validation)
+# The synthetic-truth calibration (issue 6): the longest validation test, on its own with its time limit.
+add_test(NAME "calibration: synthetic truth recovered from DEM curves"
+         COMMAND validation_tests "[synthetic]" --durations yes)
+set_tests_properties("calibration: synthetic truth recovered from DEM curves" PROPERTIES
+                     LABELS "validation;synthetic" TIMEOUT 3000)
+# The twin experiments of the diagnosis (issue 7): 20 draws with hidden effects.
+add_test(NAME "diagnose: twin experiments find the hidden effect"
+         COMMAND validation_tests "[twin]" --durations yes)
+set_tests_properties("diagnose: twin experiments find the hidden effect" PROPERTIES
+                     LABELS "validation;twin" TIMEOUT 3000)
 catch_discover_tests(validation_tests TEST_SPEC "[regression]" PROPERTIES LABELS regression)
 
 # Reliability (issue 8): SIGKILL at a random moment (the seed is logged), SIGINT, then --resume:

@@ -69,10 +69,11 @@ Measured measured_from(ClosedFormSimulator& sim, const ShearBoxConfig& truth, co
 
 TEST_CASE("calibration pieces: gradient, interval, stretch allowance", "[validation]") {
   CHECK(initial_gradient({0, 1e-4, 2e-4, 3e-4, 5e-3}, {0, 5, 10, 15, 1}, 1e-3) == Approx(5e4));
-  const Estimate e = estimate_over_packings({1.0, 2.0, 3.0});
-  CHECK(e.value == Approx(2.0));
-  // t(0.975, 2) = 4.3027, sd = 1, sqrt(1 + 1/3): half width 4.968
-  CHECK(e.hi - e.value == Approx(4.3027 * std::sqrt(4.0 / 3.0)).epsilon(1e-4));
+  // In log space: values e^-0.1, e^0, e^0.1 -> mean 0, sd 0.1; t(0.975, 2) = 4.3027 and sqrt(1 + 1/3).
+  const Estimate e = estimate_over_packings({std::exp(-0.1), 1.0, std::exp(0.1)});
+  CHECK(e.value == Approx(1.0));
+  CHECK(std::log(e.hi) == Approx(0.1 * 4.3027 * std::sqrt(4.0 / 3.0)).epsilon(1e-4));
+  CHECK(std::log(e.lo) == Approx(-0.1 * 4.3027 * std::sqrt(4.0 / 3.0)).epsilon(1e-4));
   ClosedFormSimulator sim;
   ShearBoxConfig c;
   CHECK(bond_stretch_allowance(sim.sample(c).system) == Approx(1e-3));

@@ -16,6 +16,7 @@
 #include "analysis/mohr_coulomb.hpp"
 #include "calibration/calibration.hpp"
 #include "commands/commands.hpp"
+#include "commands/journal.hpp"
 #include "io/measured_data.hpp"
 #include "io/shear_config.hpp"
 #include "io/toml_config.hpp"
@@ -27,7 +28,7 @@ namespace shearbox {
 namespace {
 
 struct CalibrateOptions {
-  std::string measured, config, out, resume, fit = "least_squares";
+  std::string measured, config, out, resume, fit = "least_squares", bond_strength = "cohesion";
   std::vector<std::string> sets;
   double fit_load = 0.0;
   int packings = 2;
@@ -37,87 +38,6 @@ struct CalibrateOptions {
 // SIGINT / SIGTERM: running tests stop at a consistent point; the journal keeps the finished ones.
 std::atomic<bool> calibrate_stop{false};
 extern "C" void calibrate_request_stop(int) { calibrate_stop.store(true); }
-
-// The probe journal: every finished shear test of the calibration is kept in DIR/probes/ under the
-// hash of its full configuration and load (the text is stored too and compared on reuse). A rerun of
-// the same command on the same DIR (or --resume DIR) replays the deterministic probe sequence and
-// finds each finished test there instead of running it again, so it ends with the same numbers.
-class JournalSimulator : public dem::calibration::Simulator {
- public:
-  JournalSimulator(dem::calibration::Simulator& inner, fs::path dir, dem::io::SeriesConfig base)
-      : inner_(inner), dir_(std::move(dir)), base_(std::move(base)) {
-    fs::create_directories(dir_);
-  }
-  dem::Sample sample(const dem::ShearBoxConfig& c) override { return inner_.sample(c); }
-  std::vector<std::vector<dem::calibration::Curve>> shear(const std::vector<dem::ShearBoxConfig>& packings,
-                                                          const std::vector<double>& loads) override {
-    std::vector<std::vector<dem::calibration::Curve>> out(packings.size(), std::vector<dem::calibration::Curve>(loads.size()));
-    bool all = true;
-    for (std::size_t p = 0; p < packings.size(); ++p)
-      for (std::size_t l = 0; l < loads.size(); ++l) all = read(key(packings[p], loads[l]), out[p][l]) && all;
-    if (all) {
-      reused_ += packings.size() * loads.size();
-      return out;
-    }
-    out = inner_.shear(packings, loads);
-    for (std::size_t p = 0; p < packings.size(); ++p)
-      for (std::size_t l = 0; l < loads.size(); ++l) write(key(packings[p], loads[l]), out[p][l]);
-    return out;
-  }
-  std::size_t reused() const { return reused_; }
-
- private:
-  std::string key(const dem::ShearBoxConfig& c, double load) const {
-    dem::io::SeriesConfig s = base_;
-    s.box = c;
-    std::ostringstream o;
-    o.precision(17);
-    o << dem::io::to_toml(s) << "\n# load " << load << "\n";
-    return o.str();
-  }
-  fs::path file(const std::string& k) const {
-    std::uint64_t h = 1469598103934665603ull;  // FNV-1a
-    for (unsigned char ch : k) h = (h ^ ch) * 1099511628211ull;
-    char name[32];
-    std::snprintf(name, sizeof name, "%016llx.csv", static_cast<unsigned long long>(h));
-    return dir_ / name;
-  }
-  bool read(const std::string& k, dem::calibration::Curve& c) const {
-    std::ifstream in(file(k));
-    if (!in) return false;
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const std::string marker = "\n#end-of-key\n";
-    const auto split = text.find(marker);
-    if (split == std::string::npos || text.substr(0, split) != k) return false;
-    std::istringstream rows(text.substr(split + marker.size()));
-    double x, f;
-    char comma;
-    while (rows >> x >> comma >> f) {
-      c.displacement_m.push_back(x);
-      c.shear_force_N.push_back(f);
-    }
-    return !c.displacement_m.empty();
-  }
-  void write(const std::string& k, const dem::calibration::Curve& c) const {
-    std::ostringstream o;
-    o.precision(17);
-    o << k << "\n#end-of-key\n";
-    for (std::size_t n = 0; n < c.displacement_m.size(); ++n) o << c.displacement_m[n] << ',' << c.shear_force_N[n] << '\n';
-    dem::io::write_atomic(file(k).string(), o.str());
-  }
-  dem::calibration::Simulator& inner_;
-  fs::path dir_;
-  dem::io::SeriesConfig base_;
-  std::size_t reused_ = 0;
-};
-
-dem::calibration::Measured to_measured(const dem::io::MeasuredData& d) {
-  dem::calibration::Measured m;
-  m.normal_loads_N = d.normal_loads_N;
-  m.peak_shear_force_N = d.peak_shear_force_N;
-  for (const auto& c : d.curves) m.curves.push_back({c.normal_load_N, c.displacement_m, c.shear_force_N});
-  return m;
-}
 
 dem::calibration::Measured without(const dem::calibration::Measured& m, std::size_t l) {
   dem::calibration::Measured s;
@@ -137,7 +57,7 @@ json estimate_json(const dem::calibration::Estimate& e) {
 json options_json(const CalibrateOptions& o) {
   return {{"measured", fs::absolute(o.measured).string()}, {"config", o.config.empty() ? "" : fs::absolute(o.config).string()},
           {"set", o.sets}, {"fit", o.fit}, {"fit_load", o.fit_load}, {"packings", o.packings},
-          {"fit_friction", o.fit_friction}, {"leave_one_out", o.leave_one_out}};
+          {"fit_friction", o.fit_friction}, {"leave_one_out", o.leave_one_out}, {"bond_strength", o.bond_strength}};
 }
 
 int run_calibrate(CalibrateOptions o) {
@@ -159,6 +79,7 @@ int run_calibrate(CalibrateOptions o) {
     o.fit_load = j.value("fit_load", 0.0);
     o.packings = j.value("packings", 2);
     o.fit_friction = j.value("fit_friction", false);
+    o.bond_strength = j.value("bond_strength", "cohesion");
     o.leave_one_out = j.value("leave_one_out", true);
     o.out = o.resume;
   }
@@ -172,6 +93,8 @@ int run_calibrate(CalibrateOptions o) {
       throw dem::io::ConfigError("--packings " + std::to_string(o.packings) + " is not allowed: 1 ... 20");
     if (o.fit != "least_squares" && o.fit != "one_load")
       throw dem::io::ConfigError("--fit " + o.fit + " is not allowed: least_squares or one_load");
+    if (o.bond_strength != "cohesion" && o.bond_strength != "configured")
+      throw dem::io::ConfigError("--bond-strength " + o.bond_strength + " is not allowed: cohesion or configured");
   } catch (const std::exception& e) {
     std::cerr << "shearbox calibrate: " << e.what() << "\n";
     return 2;
@@ -183,6 +106,7 @@ int run_calibrate(CalibrateOptions o) {
   opt.area_m2 = dem::io::shear_area(cfg);
   opt.peak_window = cfg.peak_window;
   opt.fit_friction = o.fit_friction;
+  opt.bond_strength = o.bond_strength;
   calibrate_stop.store(false);
   std::signal(SIGINT, calibrate_request_stop);
   std::signal(SIGTERM, calibrate_request_stop);
@@ -320,6 +244,8 @@ Runner add_calibrate(CLI::App& app) {
   sub->add_option("--fit", o->fit, "Step 5: least_squares (all loads, default) or one_load");
   sub->add_option("--fit-load", o->fit_load, "Step 5 with --fit one_load: the load [N] (default the lowest)");
   sub->add_option("--packings", o->packings, "Packings every probe runs (seeds base+100 ...; default 2)");
+  sub->add_option("--bond-strength", o->bond_strength,
+                  "Step 2: cohesion (the paper: tau_c = measured cohesion, sigma_c = 2 tau_c; default) or configured");
   sub->add_flag("--fit-friction", o->fit_friction, "Step 6: also fit the ball-ball friction to the envelope's slope");
   sub->add_flag("!--no-leave-one-out", o->leave_one_out, "Skip the leave-one-load-out predictions");
   return [sub, o, measured] {

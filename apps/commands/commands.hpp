@@ -14,4 +14,6 @@ Runner add_series(CLI::App& app, bool* as_default);
 Runner add_config(CLI::App& app);
 Runner add_check(CLI::App& app);
 Runner add_calibrate(CLI::App& app);
+Runner add_synth(CLI::App& app);
+Runner add_diagnose(CLI::App& app);
 }  // namespace shearbox

@@ -11,10 +11,12 @@
 #include <cmath>
 #include <functional>
 #include <numeric>
+#include <random>
 #include <sstream>
 #include <thread>
 
 #include "analysis/mohr_coulomb.hpp"
+#include "experiments/load_train.hpp"
 
 namespace dem::calibration {
 
@@ -105,11 +107,31 @@ double brent_min(const std::function<double(double)>& f, double a, double m, dou
   return x;
 }
 
-void set_shear_modulus(ShearBoxConfig& c, double G) {
-  c.soil.young_modulus = 2.0 * G * (1.0 + c.soil.poisson_ratio);
-}
 double shear_modulus(const ShearBoxConfig& c) { return c.soil.shear_modulus(); }
 }  // namespace
+
+void set_shear_modulus(ShearBoxConfig& c, double G) {
+  c.soil.young_modulus = 2.0 * G * (1.0 + c.soil.poisson_ratio);  // E = 2 G (1 + nu)
+}
+
+Measured simulate_measured(Simulator& sim, const ShearBoxConfig& truth, const std::vector<double>& loads,
+                           int peak_window, double noise, std::uint64_t noise_seed, std::vector<Curve>* curves_out) {
+  Measured m;
+  m.normal_loads_N = loads;
+  auto curves = sim.shear({truth}, loads);
+  for (std::size_t l = 0; l < loads.size(); ++l) {
+    Curve& c = curves[0][l];
+    if (noise > 0.0) {
+      std::mt19937_64 rng(noise_seed * 1000003ull + static_cast<std::uint64_t>(std::llround(loads[l] * 1000.0)));
+      std::normal_distribution<double> white(0.0, noise * curve_peak(c, peak_window));
+      for (double& f : c.shear_force_N) f += white(rng);
+    }
+    m.peak_shear_force_N.push_back(curve_peak(c, peak_window));
+    m.curves.push_back({loads[l], c.displacement_m, c.shear_force_N});
+    if (curves_out) curves_out->push_back(c);
+  }
+  return m;
+}
 
 double bond_stretch_allowance(const System& s) {
   double sum = 0.0;
@@ -144,17 +166,17 @@ double initial_gradient(const std::vector<double>& x, const std::vector<double>&
 Estimate estimate_over_packings(const std::vector<double>& v) {
   Estimate e;
   e.per_packing = v;
-  e.value = mean(v);
-  if (v.size() < 2) {
-    e.lo = e.hi = e.value;
-    return e;
-  }
+  std::vector<double> lv;
+  for (double x : v) lv.push_back(std::log(x));
+  const double m = mean(lv);
+  e.value = e.lo = e.hi = std::exp(m);
+  if (v.size() < 2) return e;
   double ss = 0.0;
-  for (double x : v) ss += (x - e.value) * (x - e.value);
+  for (double x : lv) ss += (x - m) * (x - m);
   const double sd = std::sqrt(ss / double(v.size() - 1));
   const double half = gsl_cdf_tdist_Pinv(0.975, double(v.size() - 1)) * sd * std::sqrt(1.0 + 1.0 / double(v.size()));
-  e.lo = e.value - half;
-  e.hi = e.value + half;
+  e.lo = std::exp(m - half);
+  e.hi = std::exp(m + half);
   return e;
 }
 
@@ -168,8 +190,10 @@ namespace {
 std::string settle_key(const ShearBoxConfig& c) {
   std::ostringstream o;
   o.precision(17);
-  o << c.seed << '|' << c.soil.young_modulus << '|' << c.soil.poisson_ratio << '|' << c.contact_radius_factor << '|'
-    << c.friction_particle << '|' << c.friction_wall;
+  const double settle_E = c.settle_shear_modulus > 0.0 ? 2.0 * c.settle_shear_modulus * (1.0 + c.soil.poisson_ratio)
+                                                        : c.soil.young_modulus;
+  o << c.seed << '|' << settle_E << '|' << c.soil.poisson_ratio << '|' << c.contact_radius_factor << '|'
+    << c.friction_particle << '|' << c.friction_wall << '|' << c.extensions.rolling_resistance;
   return o.str();
 }
 }  // namespace
@@ -217,12 +241,14 @@ std::vector<std::vector<Curve>> ParallelSimulator::shear(const std::vector<Shear
     ShearHooks hooks;
     hooks.stop = stop_;
     continue_shear_test(st, packings[p], hooks);
-    const ShearResult& r = st.result;
-    Curve& c = out[p][l];
-    for (const auto& q : r.records) {
-      c.displacement_m.push_back(q.shear_displacement_m);
-      c.shear_force_N.push_back(q.shear_force_N);
+    std::vector<double> x, f, dz;
+    for (const auto& q : st.result.records) {
+      x.push_back(q.shear_displacement_m);
+      f.push_back(q.shear_force_N);
+      dz.push_back(q.dilation_m);
     }
+    RecordedCurve rec = record_through_load_train(packings[p].extensions, loads[l], x, f, dz);
+    out[p][l] = {std::move(rec.displacement_m), std::move(rec.shear_force_N), std::move(rec.dilation_m)};
   });
   tests_ += packings.size() * loads.size();
   return out;
@@ -244,8 +270,12 @@ Result calibrate(const Measured& m, const ShearBoxConfig& base, const Options& o
   if (o.seeds.empty()) throw CalibrationError("the calibration needs at least one packing seed");
   if (o.fit != "least_squares" && o.fit != "one_load")
     throw CalibrationError("step 5 fit \"" + o.fit + "\" is not allowed: least_squares or one_load");
+  if (o.bond_strength != "cohesion" && o.bond_strength != "configured")
+    throw CalibrationError("step 2 bond_strength \"" + o.bond_strength + "\" is not allowed: cohesion or configured");
   Result r;
   ShearBoxConfig cur = base;
+  // Every probe settles its packings at the base G (see ShearBoxConfig::settle_shear_modulus).
+  if (!(cur.settle_shear_modulus > 0.0)) cur.settle_shear_modulus = base.soil.shear_modulus();
   const auto& loads = m.normal_loads_N;
   const std::size_t nl = loads.size(), np = o.seeds.size();
   auto packings = [&](const ShearBoxConfig& c) {
@@ -265,18 +295,24 @@ Result calibrate(const Measured& m, const ShearBoxConfig& base, const Options& o
     return pk;
   };
 
-  // Step 2: bond strengths from the measured cohesion.
+  // Step 2: bond strengths from the measured cohesion (or as configured).
   const auto mc = analysis::fit_mohr_coulomb(loads, m.peak_shear_force_N, o.area_m2);
-  if (!(mc.cohesion_Pa > 0.0))
-    throw CalibrationError("step 2: the measured peaks give a cohesion of " + num(mc.cohesion_Pa) +
-                           " Pa; bonds need a positive cohesion");
-  cur.bond.shear_strength = mc.cohesion_Pa;
-  cur.bond.normal_strength = 2.0 * mc.cohesion_Pa;
+  if (o.bond_strength == "cohesion") {
+    if (!(mc.cohesion_Pa > 0.0))
+      throw CalibrationError("step 2: the measured peaks give a cohesion of " + num(mc.cohesion_Pa) +
+                             " Pa; bonds need a positive cohesion");
+    cur.bond.shear_strength = mc.cohesion_Pa;
+    cur.bond.normal_strength = 2.0 * mc.cohesion_Pa;
+    r.log.push_back("step 2: measured cohesion " + num(mc.cohesion_Pa) + " Pa (OLS of the peaks on " + num(o.area_m2) +
+                    " m^2, friction angle " + num(mc.friction_angle_deg) + " deg): tau_c = " +
+                    num(cur.bond.shear_strength) + " Pa, sigma_c = " + num(cur.bond.normal_strength) + " Pa");
+  } else {
+    r.log.push_back("step 2: bond strengths as configured: tau_c = " + num(cur.bond.shear_strength) +
+                    " Pa, sigma_c = " + num(cur.bond.normal_strength) + " Pa (measured cohesion " +
+                    num(mc.cohesion_Pa) + " Pa not used)");
+  }
   r.bond_shear_strength_Pa = cur.bond.shear_strength;
   r.bond_normal_strength_Pa = cur.bond.normal_strength;
-  r.log.push_back("step 2: measured cohesion " + num(mc.cohesion_Pa) + " Pa (OLS of the peaks on " + num(o.area_m2) +
-                  " m^2, friction angle " + num(mc.friction_angle_deg) + " deg): tau_c = " + num(cur.bond.shear_strength) +
-                  " Pa, sigma_c = " + num(cur.bond.normal_strength) + " Pa");
   // Step 3: the contact radius factor as configured.
   r.contact_radius_factor = cur.contact_radius_factor;
   r.log.push_back("step 3: contact radius = " + num(cur.contact_radius_factor) + " x the radius (as configured)");
@@ -322,34 +358,193 @@ Result calibrate(const Measured& m, const ShearBoxConfig& base, const Options& o
     return out;
   };
 
-  // Step 1: the shear modulus from the initial gradient at the lowest load.
-  auto step1 = [&] {
+  // Steps 1 and 5 together (with curves): the initial gradient depends on the bonds and the peaks on the
+  // stiffness, so G and R_B are solved jointly by Gauss-Newton in (ln G, ln R_B) on the residuals
+  // [ln(gradient_sim / gradient_meas) at the lowest load, peak_sim / peak_meas - 1 at the fit loads]
+  // (one load for "one_load", all for "least_squares"); the Jacobian by forward differences of h = 0.1.
+  auto fit_loads = [&] {
+    std::vector<std::size_t> at;
+    if (o.fit == "least_squares") {
+      for (std::size_t l = 0; l < nl; ++l) at.push_back(l);
+      return at;
+    }
+    std::size_t k = 0;
+    if (o.fit_load_N > 0.0) {
+      k = nl;
+      for (std::size_t l = 0; l < nl; ++l)
+        if (loads[l] == o.fit_load_N) k = l;
+      if (k == nl) throw CalibrationError("step 5: the fit load " + num(o.fit_load_N) + " N is not a measured load");
+    }
+    return std::vector<std::size_t>{k};
+  };
+  auto steps_1_and_5 = [&] {
     const MeasuredCurve& low = m.curves.front();
     const double g_meas = initial_gradient(low.displacement_m, low.shear_force_N, o.gradient_range_m);
     if (!(g_meas > 0.0))
       throw CalibrationError("step 1: the measured initial gradient at " + num(low.normal_load_N) + " N is " +
                              num(g_meas) + " N/m; it must be positive");
-    auto apply = [&](double G) {
+    const std::vector<std::size_t> at = fit_loads();
+    std::vector<double> run_loads{loads.front()};
+    for (std::size_t l : at)
+      if (l != 0) run_loads.push_back(loads[l]);
+    const double lo[2] = {std::log(o.shear_modulus_min), std::log(o.bond_radius_min_factor * cur.radius_min)};
+    const double hi[2] = {std::log(o.shear_modulus_max), std::log(o.bond_radius_max_factor * cur.radius_min)};
+    int evaluations = 0;
+    // Residuals [packing][gradient at the lowest load, peaks at the fit loads, gradients at the other
+    // fit loads] at (ln G, ln R_B).
+    auto residuals = [&](const double x[2]) {
       ShearBoxConfig c = cur;
-      set_shear_modulus(c, G);
-      c.shear_distance = 1.05 * o.gradient_range_m;
-      return c;
+      set_shear_modulus(c, std::exp(x[0]));
+      c.bond.radius = std::exp(x[1]);
+      c.bond.radius_is_factor = false;
+      const auto curves = sim.shear(packings(c), run_loads);
+      ++evaluations;
+      std::vector<std::vector<double>> res(np);
+      for (std::size_t p = 0; p < np; ++p) {
+        const Curve& cl = curves[p][0];
+        res[p].push_back(std::log(std::max(1e-12, initial_gradient(cl.displacement_m, cl.shear_force_N, o.gradient_range_m)) / g_meas));
+        auto run_index = [&](std::size_t l) {
+          return l == 0 ? std::size_t{0}
+                        : static_cast<std::size_t>(std::find(run_loads.begin(), run_loads.end(), loads[l]) - run_loads.begin());
+        };
+        for (std::size_t l : at)
+          res[p].push_back(curve_peak(curves[p][run_index(l)], o.peak_window) / m.peak_shear_force_N[l] - 1.0);
+        // With several fit loads, their gradients too: the contacts stiffen with the load (Hertz:
+        // k ~ G^(2/3) F^(1/3)) while the bonds do not, which is what tells G from R_B.
+        for (std::size_t l : at) {
+          if (l == 0) continue;
+          const Curve& cu = curves[p][run_index(l)];
+          const double gm = initial_gradient(m.curves[l].displacement_m, m.curves[l].shear_force_N, o.gradient_range_m);
+          const double gs = initial_gradient(cu.displacement_m, cu.shear_force_N, o.gradient_range_m);
+          res[p].push_back(std::log(std::max(1e-12, gs) / std::max(1e-12, gm)));
+        }
+      }
+      return res;
     };
-    auto mismatch = [&](const ShearBoxConfig& c) {
-      const auto curves = sim.shear(packings(c), {low.normal_load_N});
-      std::vector<double> v;
-      for (const auto& pc : curves)
-        v.push_back(std::log(std::max(1e-12, initial_gradient(pc[0].displacement_m, pc[0].shear_force_N,
-                                                              o.gradient_range_m)) / g_meas));
+    auto mean_of = [&](const std::vector<std::vector<double>>& res) {
+      std::vector<double> v(res[0].size(), 0.0);
+      for (const auto& rp : res)
+        for (std::size_t k = 0; k < v.size(); ++k) v[k] += rp[k] / double(np);
       return v;
     };
-    const Search s = search_root("step 1: shear modulus [Pa] from the gradient " + num(g_meas) + " N/m at " +
-                                     num(low.normal_load_N) + " N",
-                                 o.shear_modulus_min, o.shear_modulus_max, apply, mismatch);
-    set_shear_modulus(cur, s.joint);
-    r.shear_modulus_Pa = estimate_over_packings(s.per_packing);
-    r.shear_modulus_Pa.value = s.joint;
+    // Every evaluation is kept: (x, residuals per packing).
+    struct Eval {
+      double x[2];
+      std::vector<std::vector<double>> res;
+    };
+    std::vector<Eval> evals;
+    auto evaluate = [&](double a0, double a1) -> const Eval& {
+      const double x[2] = {a0, a1};
+      evals.push_back({{a0, a1}, residuals(x)});
+      return evals.back();
+    };
+    // The affine model r(x) = c + J x fitted by least squares to evaluations [first, end) for packing p
+    // (p = np: the mean over packings), and its least-squares solution x* = argmin |c + J x|.
+    auto affine_solution = [&](std::size_t first, std::size_t p, double out[2]) {
+      const std::size_t m_ = evals.size() - first, nr = evals.front().res[0].size();
+      double cx[2] = {0, 0};
+      for (std::size_t e = first; e < evals.size(); ++e)
+        for (int k = 0; k < 2; ++k) cx[k] += evals[e].x[k] / double(m_);
+      // Per residual component: r = c + j0 (x0 - cx0) + j1 (x1 - cx1) by least squares.
+      double sxx = 0, sxy = 0, syy = 0;
+      for (std::size_t e = first; e < evals.size(); ++e) {
+        const double d0 = evals[e].x[0] - cx[0], d1 = evals[e].x[1] - cx[1];
+        sxx += d0 * d0;
+        sxy += d0 * d1;
+        syy += d1 * d1;
+      }
+      const double det = sxx * syy - sxy * sxy;
+      if (!(det > 0.0)) return false;
+      std::vector<double> c(nr), j0(nr), j1(nr);
+      for (std::size_t k = 0; k < nr; ++k) {
+        double mr = 0, s0 = 0, s1 = 0;
+        auto val = [&](std::size_t e) { return p < np ? evals[e].res[p][k] : mean_of(evals[e].res)[k]; };
+        for (std::size_t e = first; e < evals.size(); ++e) mr += val(e) / double(m_);
+        for (std::size_t e = first; e < evals.size(); ++e) {
+          const double d0 = evals[e].x[0] - cx[0], d1 = evals[e].x[1] - cx[1], y = val(e) - mr;
+          s0 += d0 * y;
+          s1 += d1 * y;
+        }
+        j0[k] = (syy * s0 - sxy * s1) / det;
+        j1[k] = (sxx * s1 - sxy * s0) / det;
+        c[k] = mr;
+      }
+      // Normal equations of |c + J d| in d = x - cx.
+      double A = 0, B = 0, D = 0, g0 = 0, g1 = 0;
+      for (std::size_t k = 0; k < nr; ++k) {
+        A += j0[k] * j0[k];
+        B += j0[k] * j1[k];
+        D += j1[k] * j1[k];
+        g0 += j0[k] * c[k];
+        g1 += j1[k] * c[k];
+      }
+      const double dd = A * D - B * B;
+      if (!(dd > 1e-9 * A * D)) return false;
+      out[0] = cx[0] - (D * g0 - B * g1) / dd;
+      out[1] = cx[1] - (A * g1 - B * g0) / dd;
+      return true;
+    };
+    double x[2] = {std::log(shear_modulus(cur)), std::log(cur.bond.radius_is_factor ? cur.bond.radius * cur.radius_min
+                                                                                    : cur.bond.radius)};
+    for (int k = 0; k < 2; ++k) x[k] = std::clamp(x[k], lo[k], hi[k]);
+    // Gauss-Newton iterations, each on the triangle x, x + h e_G, x + h e_R (h = 0.1 in ln): the DEM's
+    // residuals carry probe-to-probe noise of about 1 %, so the last iterations' points are then pooled
+    // in one affine fit, whose solution is the answer (and, packing by packing, the per-packing values).
+    const double h = 0.1;
+    std::size_t pooled_from = 0;
+    for (int it = 0; it < o.joint_iterations; ++it) {
+      if (it == std::max(0, o.joint_iterations - 2)) pooled_from = evals.size();  // pool the last two
+      const std::size_t first = evals.size();
+      evaluate(x[0], x[1]);
+      evaluate(x[0] + h, x[1]);
+      evaluate(x[0], x[1] + h);
+      double next[2];
+      if (!affine_solution(first, np, next))
+        throw CalibrationError("steps 1 and 5: the gradient and the peaks do not tell G and R_B apart here");
+      double step[2] = {next[0] - x[0], next[1] - x[1]};
+      const double longest = std::max(std::abs(step[0]), std::abs(step[1]));
+      const double shrink = longest > 0.7 ? 0.7 / longest : 1.0;  // at most a factor 2 per iteration
+      const auto r0 = mean_of(evals[first].res);
+      for (int k = 0; k < 2; ++k) x[k] = std::clamp(x[k] + shrink * step[k], lo[k], hi[k]);
+      r.log.push_back("steps 1+5, iteration " + std::to_string(it + 1) + ": gradient residual " + num(r0[0]) +
+                      ", peak residual " + num(r0[1]) + " -> G " + num(std::exp(x[0])) + " Pa, R_B " +
+                      num(std::exp(x[1])) + " m");
+    }
+    double pooled[2];
+    const bool converged = affine_solution(pooled_from, np, pooled);
+    if (converged)
+      for (int k = 0; k < 2; ++k) x[k] = std::clamp(pooled[k], lo[k], hi[k]);
+    const Eval& fin = evaluate(x[0], x[1]);
+    const auto rf = mean_of(fin.res);
+    double worst = 0.0;
+    for (double v : rf) worst = std::max(worst, std::abs(v));
+    for (int k = 0; k < 2; ++k)
+      if ((x[k] <= lo[k] || x[k] >= hi[k]) && worst > 0.05)
+        throw CalibrationError(std::string("steps 1 and 5: the solution runs into the end of the ") +
+                               (k == 0 ? "shear-modulus" : "bond-radius") + " bracket (" + num(std::exp(lo[k])) + " ... " +
+                               num(std::exp(hi[k])) + "); largest residual " + num(worst) + "; widen it or check the data");
+    // Per packing: the same pooled affine fit on that packing's own residuals.
+    std::vector<double> per_g, per_r;
+    for (std::size_t p = 0; p < np; ++p) {
+      double xp[2] = {x[0], x[1]};
+      affine_solution(pooled_from, p, xp);
+      per_g.push_back(std::exp(std::clamp(xp[0], lo[0] - 2.0, hi[0] + 2.0)));
+      per_r.push_back(std::exp(std::clamp(xp[1], lo[1] - 2.0, hi[1] + 2.0)));
+    }
+    set_shear_modulus(cur, std::exp(x[0]));
+    cur.bond.radius = std::exp(x[1]);
+    cur.bond.radius_is_factor = false;
+    r.shear_modulus_Pa = estimate_over_packings(per_g);
+    r.shear_modulus_Pa.value = std::exp(x[0]);
+    r.bond_radius_m = estimate_over_packings(per_r);
+    r.bond_radius_m.value = std::exp(x[1]);
     r.shear_modulus_fitted = true;
+    r.log.push_back("step 1: shear modulus [Pa] from the gradient " + num(g_meas) + " N/m at " + num(low.normal_load_N) +
+                    " N: " + num(std::exp(x[0])) + "; step 5: bond radius [m] " + num(std::exp(x[1])) + " (" +
+                    (o.fit == "one_load" ? "the peak at one load" : "least squares over all loads") + "), jointly after " +
+                    std::to_string(evaluations) + " probes (the last " + std::to_string(evals.size() - 1 - pooled_from) +
+                    " pooled in an affine fit; largest residual there " + num(worst) + ")" +
+                    (converged ? "" : " (the pooled fit was singular: the last iterate is kept)"));
   };
 
   // Step 5: the bond radius from the peaks.
@@ -362,13 +557,7 @@ Result calibrate(const Measured& m, const ShearBoxConfig& base, const Options& o
       return c;
     };
     if (o.fit == "one_load") {
-      std::size_t at = 0;
-      if (o.fit_load_N > 0.0) {
-        at = nl;
-        for (std::size_t l = 0; l < nl; ++l)
-          if (loads[l] == o.fit_load_N) at = l;
-        if (at == nl) throw CalibrationError("step 5: the fit load " + num(o.fit_load_N) + " N is not a measured load");
-      }
+      const std::size_t at = fit_loads().front();
       auto mismatch = [&](const ShearBoxConfig& c) {
         const auto pk = peaks(c, {loads[at]});
         std::vector<double> v;
@@ -444,10 +633,8 @@ Result calibrate(const Measured& m, const ShearBoxConfig& base, const Options& o
     r.log.push_back("step 1: peaks only, no curves: the shear modulus stays at the configured " +
                     num(shear_modulus(cur)) + " Pa");
   }
-  for (int round = 0; round < (curves ? std::max(1, o.rounds) : 1); ++round) {
-    if (curves) step1();
-    step5();
-  }
+  if (curves) steps_1_and_5();
+  else step5();
   if (o.fit_friction) {
     // Step 6: the ball-ball friction from the envelope's slope (then the bond radius again).
     auto apply = [&](double mu) {
@@ -466,7 +653,8 @@ Result calibrate(const Measured& m, const ShearBoxConfig& base, const Options& o
     cur.friction_particle = s.joint;
     r.friction_fitted = true;
     step4();
-    step5();
+    if (curves) steps_1_and_5();
+    else step5();
   }
   r.friction_particle = cur.friction_particle;
   r.simulated_peak_per_packing_N = peaks(cur, loads);

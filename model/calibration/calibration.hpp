@@ -12,10 +12,13 @@
 //      measured peak at one load, or by a bracketing minimiser (GSL Brent) of the squared peak
 //      errors over all loads;
 //   6. (beyond the paper, optional) the ball-ball friction coefficient from the envelope's slope.
-// Every probe runs the same packings (common random numbers), so the root finders see a smooth
+// With curves, steps 1 and 5 are solved together (Gauss-Newton in ln G, ln R_B): the gradient depends on
+// the bonds and the peaks on the stiffness, and solving them one after the other converges slowly
+// (measured on the synthetic truth: two alternations left R_B +25 ... +68 % off). Every probe runs the same packings (common random numbers), so the root finders see a smooth
 // function of the parameter; each packing is also calibrated on its own, and the spread of those
 // values gives the reported 95 % interval.
 #include <atomic>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -41,8 +44,9 @@ double bond_stretch_allowance(const System& s);
 // Least-squares slope of F against x over 0 <= x <= x_max (the initial gradient of Step 1). [N/m]
 double initial_gradient(const std::vector<double>& x, const std::vector<double>& f, double x_max);
 
-// A value with a 95 % interval: mean of per-packing values +- t(0.975, n-1) sd sqrt(1 + 1/n)
-// (a prediction interval: it covers the packing-to-packing scatter, not only the mean's error).
+// A positive value with a 95 % interval, in log space (the parameters are scale parameters):
+// exp(mean of ln v_p +- t(0.975, n-1) sd(ln v_p) sqrt(1 + 1/n)) over the per-packing values v_p (a
+// prediction interval: it covers the packing-to-packing scatter, not only the mean's error).
 struct Estimate {
   double value = 0.0, lo = 0.0, hi = 0.0;
   std::vector<double> per_packing;
@@ -53,13 +57,15 @@ Estimate estimate_over_packings(const std::vector<double>& values);
 // independent tests in parallel and cache settled samples; ParallelSimulator does both.
 struct Curve {
   std::vector<double> displacement_m, shear_force_N;
+  std::vector<double> dilation_m;  // filled by ParallelSimulator (not kept by every simulator)
 };
 class Simulator {
  public:
   virtual ~Simulator() = default;
   // The prepared (settled, bonded as configured) sample of a configuration; c.seed is the packing.
   virtual Sample sample(const ShearBoxConfig& c) = 0;
-  // For every configuration (a packing) and every load: the shear force against displacement.
+  // For every configuration (a packing) and every load: the shear force against displacement, as the
+  // instruments record them (through the configuration's load train, load_train.hpp).
   virtual std::vector<std::vector<Curve>> shear(const std::vector<ShearBoxConfig>& packings,
                                                 const std::vector<double>& loads) = 0;
 };
@@ -93,12 +99,13 @@ struct Options {
   double shear_modulus_min = 2e5, shear_modulus_max = 5e7;  // step 1 bracket [Pa]
   double bond_radius_min_factor = 0.05, bond_radius_max_factor = 1.5;  // step 5 bracket x radius_min
   int peak_window = 5;                   // moving-average window of the peak (as the series)
+  // Step 2: "cohesion" (the paper: tau_c = the measured cohesion, sigma_c = 2 tau_c) or "configured"
+  // (the base's strengths are kept, e.g. measured on bonded specimens, or a synthetic truth's).
+  std::string bond_strength = "cohesion";
   bool fit_friction = false;             // step 6
-  double tolerance = 0.01;               // relative tolerance of the root finders
-  int max_iterations = 30;
-  // Steps 1 and 5 depend on each other (the gradient on the bonds, the peaks on the stiffness): with
-  // curves they are alternated this many times, each starting from the other's latest value.
-  int rounds = 2;
+  double tolerance = 0.01;               // relative tolerance of the root finders (and of the joint steps 1 + 5)
+  int max_iterations = 30;               // of each root finder
+  int joint_iterations = 4;              // Gauss-Newton iterations of the joint steps 1 + 5 (last two pooled)
 };
 
 struct Result {
@@ -119,6 +126,16 @@ struct CalibrationError : std::runtime_error {
 };
 
 Result calibrate(const Measured& m, const ShearBoxConfig& base, const Options& o, Simulator& sim);
+
+// G with the Poisson ratio held (E = 2 G (1 + nu)).
+void set_shear_modulus(ShearBoxConfig& c, double G);
+
+// Synthetic "measured" data: the curves and peaks of configuration `truth` (its own packing) at the
+// loads. noise > 0 adds white Gaussian noise of sd noise x each curve's peak to its forces (seeded by
+// noise_seed and the load, so the same arguments give the same data); peaks are of the noisy curves.
+Measured simulate_measured(Simulator& sim, const ShearBoxConfig& truth, const std::vector<double>& loads,
+                           int peak_window, double noise = 0.0, std::uint64_t noise_seed = 0,
+                           std::vector<Curve>* curves_out = nullptr);
 
 // The peak of a curve as the series defines it (maximum of the centred moving average).
 double curve_peak(const Curve& c, int window);

@@ -1,0 +1,395 @@
+#include "diagnosis/diagnosis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "experiments/load_train.hpp"
+
+namespace dem::diagnosis {
+
+using calibration::Curve;
+using calibration::Measured;
+
+std::vector<Effect> catalogue() {
+  return {{"machine_compliance", "N/m", 5e3, 2e6, false},
+          {"seating_offset", "m", 2e-5, 2e-3, false},
+          {"rolling_resistance", "-", 0.0, 0.0, true},  // range: Options::dem_grid
+          {"box_friction", "-", 5e-3, 0.5, false}};
+}
+
+void set_effect(ShearBoxConfig& c, const std::string& name, double value) {
+  auto& e = c.extensions;
+  if (name == "machine_compliance") e.machine_compliance = value;
+  else if (name == "seating_offset") e.seating_offset = value;
+  else if (name == "rolling_resistance") e.rolling_resistance = value;
+  else if (name == "box_friction") e.box_friction = value;
+  else if (name != "none")
+    throw std::invalid_argument("effect \"" + name +
+                                "\" is not in the catalogue: none, machine_compliance, seating_offset, "
+                                "rolling_resistance, box_friction");
+}
+
+namespace {
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+std::string num(double v) {
+  std::ostringstream o;
+  o.precision(5);
+  o << v;
+  return o.str();
+}
+
+// Linear interpolation of a curve at x; NaN outside its displacement range.
+double value_at(const Curve& c, double x) {
+  const auto& xs = c.displacement_m;
+  if (xs.empty() || x < xs.front() || x > xs.back()) return nan;
+  const auto it = std::upper_bound(xs.begin(), xs.end(), x);
+  if (it == xs.end()) return c.shear_force_N.back();
+  const std::size_t k = static_cast<std::size_t>(it - xs.begin());
+  if (k == 0) return c.shear_force_N.front();
+  const double w = (x - xs[k - 1]) / (xs[k] - xs[k - 1]);
+  return (1.0 - w) * c.shear_force_N[k - 1] + w * c.shear_force_N[k];
+}
+
+// The measured points a curve contributes (about `n`, evenly spaced by index, x > 0) and its noise:
+// for white noise of sd sigma the second difference has variance 6 sigma^2.
+struct DataCurve {
+  double load = 0.0, noise_sd = 0.0;
+  std::vector<double> x, f;
+};
+std::vector<DataCurve> select_points(const Measured& m, int n) {
+  std::vector<DataCurve> out;
+  for (const auto& c : m.curves) {
+    DataCurve d;
+    d.load = c.normal_load_N;
+    const std::size_t size = c.displacement_m.size();
+    double s2 = 0.0;
+    for (std::size_t k = 1; k + 1 < size; ++k) {
+      const double d2 = c.shear_force_N[k + 1] - 2.0 * c.shear_force_N[k] + c.shear_force_N[k - 1];
+      s2 += d2 * d2;
+    }
+    d.noise_sd = size > 2 ? std::sqrt(s2 / (6.0 * double(size - 2))) : 0.0;
+    const std::size_t stride = std::max<std::size_t>(1, size / static_cast<std::size_t>(std::max(1, n)));
+    for (std::size_t k = stride; k < size; k += stride)
+      if (c.displacement_m[k] > 0.0) {
+        d.x.push_back(c.displacement_m[k]);
+        d.f.push_back(c.shear_force_N[k]);
+      }
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+// Model curves as [packing][load] ring curves of one configuration.
+using RingCurves = std::vector<std::vector<Curve>>;
+
+// The model at every data point: mean over packings and the per-packing values (NaN where a packing's
+// recorded curve does not reach the point).
+struct ModelAt {
+  std::vector<std::vector<double>> mean;                  // [load][point]
+  std::vector<std::vector<std::vector<double>>> packing;  // [packing][load][point]
+};
+ModelAt evaluate(const RingCurves& ring, const ShearBoxConfig::Extensions& ext, const std::vector<DataCurve>& data) {
+  const std::size_t np = ring.size(), nl = data.size();
+  ModelAt m;
+  m.mean.assign(nl, {});
+  m.packing.assign(np, std::vector<std::vector<double>>(nl));
+  for (std::size_t l = 0; l < nl; ++l) {
+    m.mean[l].assign(data[l].x.size(), 0.0);
+    for (std::size_t p = 0; p < np; ++p) {
+      const RecordedCurve r =
+          record_through_load_train(ext, data[l].load, ring[p][l].displacement_m, ring[p][l].shear_force_N);
+      const Curve c{r.displacement_m, r.shear_force_N, {}};
+      for (std::size_t k = 0; k < data[l].x.size(); ++k) {
+        const double v = value_at(c, data[l].x[k]);
+        m.packing[p][l].push_back(v);
+        m.mean[l][k] += v / double(np);
+      }
+    }
+  }
+  return m;
+}
+
+ModelAt blend(const ModelAt& a, const ModelAt& b, double w) {
+  ModelAt m = a;
+  for (std::size_t l = 0; l < m.mean.size(); ++l)
+    for (std::size_t k = 0; k < m.mean[l].size(); ++k) m.mean[l][k] = (1.0 - w) * a.mean[l][k] + w * b.mean[l][k];
+  return m;
+}
+
+// The weights and the correlation of the residual model, from the base model's packings.
+struct NoiseModel {
+  std::vector<std::vector<double>> var;  // [load][point]
+  double rho = 0.0;
+};
+NoiseModel noise_model(const ModelAt& base, const std::vector<DataCurve>& data) {
+  const std::size_t np = base.packing.size(), nl = data.size();
+  NoiseModel nm;
+  nm.var.assign(nl, {});
+  double num_ = 0.0, den = 0.0, frac = 0.0;
+  std::size_t count = 0;
+  for (std::size_t l = 0; l < nl; ++l) {
+    const std::size_t n = data[l].x.size();
+    std::vector<double> s2(n, 0.0);
+    for (std::size_t k = 0; k < n; ++k) {
+      double ss = 0.0;
+      for (std::size_t p = 0; p < np; ++p) ss += std::pow(base.packing[p][l][k] - base.mean[l][k], 2);
+      s2[k] = np > 1 ? ss / double(np - 1) : 0.0;
+    }
+    // Smooth the scatter over +-2 points (four packings give a rough variance per point).
+    nm.var[l].assign(n, 0.0);
+    const double floor2 = std::pow(1e-3 * std::max(1.0, *std::max_element(data[l].f.begin(), data[l].f.end())), 2);
+    for (std::size_t k = 0; k < n; ++k) {
+      double s = 0.0;
+      int c = 0;
+      for (std::size_t q = k >= 2 ? k - 2 : 0; q <= std::min(n - 1, k + 2); ++q, ++c) s += s2[q];
+      const double pack = (s / c) * (1.0 + 1.0 / double(np));
+      nm.var[l][k] = std::max(floor2, pack + data[l].noise_sd * data[l].noise_sd);
+      frac += pack / nm.var[l][k];
+      ++count;
+    }
+    // Lag-1 correlation of each packing's deviation from the others' mean (the packing part of the noise).
+    for (std::size_t p = 0; p < np && np > 1; ++p)
+      for (std::size_t k = 0; k + 1 < n; ++k) {
+        auto dev = [&](std::size_t q) {
+          return (base.packing[p][l][q] - base.mean[l][q]) * double(np) / double(np - 1);
+        };
+        num_ += dev(k) * dev(k + 1);
+        den += dev(k) * dev(k);
+      }
+  }
+  const double rho_pack = den > 0.0 ? std::clamp(num_ / den, 0.0, 0.98) : 0.0;
+  nm.rho = rho_pack * (count ? frac / double(count) : 0.0);  // the white data noise is uncorrelated
+  return nm;
+}
+
+struct Fit {
+  double chi2 = 0.0;
+  std::size_t n = 0;
+};
+Fit chi2_of(const ModelAt& m, const NoiseModel& nm, const std::vector<DataCurve>& data, const std::vector<int>& use) {
+  Fit f;
+  for (std::size_t l = 0; l < data.size(); ++l) {
+    if (!use[l]) continue;
+    for (std::size_t k = 0; k < data[l].x.size(); ++k) {
+      const double mv = m.mean[l][k];
+      if (std::isnan(mv)) continue;
+      f.chi2 += std::pow(data[l].f[k] - mv, 2) / nm.var[l][k];
+      ++f.n;
+    }
+  }
+  return f;
+}
+}  // namespace
+
+Result diagnose(const Measured& train, const Measured& check, const ShearBoxConfig& base, const Options& o,
+                calibration::Simulator& sim) {
+  if (train.curves.empty())
+    throw DiagnosisError("the measured data are peaks only: the diagnosis compares curves (give "
+                         "normal_load_N,displacement_m,shear_force_N[,dilation_m]); three peaks leave one degree of "
+                         "freedom after the Mohr-Coulomb line, too few to tell effects apart");
+  if (train.curves.size() < 2) throw DiagnosisError("the diagnosis needs curves at 2 or more normal loads");
+  if (o.seeds.size() < 2) throw DiagnosisError("the diagnosis needs at least 2 packings for its noise floor");
+  Result r;
+  const auto data = select_points(train, o.points_per_curve);
+  const bool held_out = !check.curves.empty();
+  const auto check_data = held_out ? select_points(check, o.points_per_curve) : std::vector<DataCurve>{};
+
+  // Every load the model must run: training and held-out.
+  std::vector<double> loads;
+  for (const auto& d : data) loads.push_back(d.load);
+  for (const auto& d : check_data) loads.push_back(d.load);
+  ShearBoxConfig ring_cfg = base;  // the DEM part; the load train is applied to its curves
+  ring_cfg.extensions.machine_compliance = ring_cfg.extensions.seating_offset = ring_cfg.extensions.box_friction = 0.0;
+  auto run = [&](const ShearBoxConfig& c) {
+    std::vector<ShearBoxConfig> pk;
+    for (unsigned s : o.seeds) {
+      ShearBoxConfig p = c;
+      p.seed = s;
+      pk.push_back(p);
+    }
+    const auto all = sim.shear(pk, loads);
+    RingCurves tr(all.size()), ch(all.size());
+    for (std::size_t p = 0; p < all.size(); ++p)
+      for (std::size_t l = 0; l < loads.size(); ++l) (l < data.size() ? tr : ch)[p].push_back(all[p][l]);
+    return std::pair{tr, ch};
+  };
+  const auto [ring_train, ring_check] = run(ring_cfg);
+  const auto& ext0 = base.extensions;
+  const ModelAt base_train = evaluate(ring_train, ext0, data);
+  const NoiseModel nm = noise_model(base_train, data);
+  const std::vector<int> all_loads(data.size(), 1);
+  const Fit f0 = chi2_of(base_train, nm, data, all_loads);
+  for (const auto& d : data) r.n_points += double(d.x.size());
+  r.rho = nm.rho;
+  r.n_eff = std::max(1.0, r.n_points * (1.0 - nm.rho) / (1.0 + nm.rho));
+  const double scale = r.n_eff / r.n_points;
+  // chi2 per point reached x every data point of the loads used, scaled to independent points (a model
+  // whose recorded curve does not reach a point, e.g. one without compliance, is judged on the rest).
+  auto scaled = [&](const Fit& f, const std::vector<int>& use) {
+    double n = 0.0;
+    for (std::size_t l = 0; l < data.size(); ++l) n += use[l] ? double(data[l].x.size()) : 0.0;
+    return f.n ? f.chi2 / double(f.n) * n * scale : std::numeric_limits<double>::infinity();
+  };
+  {
+    double s = 0.0;
+    for (const auto& d : data) s += d.noise_sd * d.noise_sd / double(data.size());
+    r.noise_N = std::sqrt(s);
+  }
+  r.log.push_back("base model: " + std::to_string(o.seeds.size()) + " packings, " + std::to_string(f0.n) +
+                  " points, lag-1 correlation " + num(nm.rho) + " -> n_eff " + num(r.n_eff) + ", data noise " +
+                  num(r.noise_N) + " N, scaled chi2 " + num(scaled(f0, all_loads)));
+
+  // Rolling resistance: DEM runs on the grid (plus the base value), interpolated linearly in between.
+  std::vector<double> grid{base.extensions.rolling_resistance};
+  for (double g : o.dem_grid)
+    if (g > grid.back()) grid.push_back(g);
+  std::vector<ModelAt> roll_train, roll_check;
+  std::vector<RingCurves> roll_ring_check;
+  for (std::size_t g = 0; g < grid.size(); ++g) {
+    if (g == 0) {
+      roll_train.push_back(base_train);
+      roll_ring_check.push_back(ring_check);
+      continue;
+    }
+    ShearBoxConfig c = ring_cfg;
+    c.extensions.rolling_resistance = grid[g];
+    const auto [tr, ch] = run(c);
+    roll_train.push_back(evaluate(tr, ext0, data));
+    roll_ring_check.push_back(ch);
+  }
+
+  // The model of effect e at value v on a set of data points (train or check).
+  auto model = [&](const std::string& e, double v, bool on_check) -> ModelAt {
+    const auto& d = on_check ? check_data : data;
+    if (e == "rolling_resistance") {
+      std::size_t g = 1;
+      while (g + 1 < grid.size() && grid[g] < v) ++g;
+      const double w = std::clamp((v - grid[g - 1]) / (grid[g] - grid[g - 1]), 0.0, 1.0);
+      if (!on_check) return blend(roll_train[g - 1], roll_train[g], w);
+      return blend(evaluate(roll_ring_check[g - 1], ext0, d), evaluate(roll_ring_check[g], ext0, d), w);
+    }
+    ShearBoxConfig c = base;
+    set_effect(c, e, v);
+    return evaluate(on_check ? ring_check : ring_train, c.extensions, d);
+  };
+  // Fit e on the training loads `use`: a 121-point log scan, then the profile interval.
+  struct Scan {
+    double best = 0.0, x_best = 0.0, lo = 0.0, hi = 0.0;
+  };
+  auto fit = [&](const Effect& e, const std::vector<int>& use) {
+    const double lo = e.needs_dem ? grid[1] : e.lo, hi = e.needs_dem ? grid.back() : e.hi;
+    const int n = 121;
+    std::vector<double> xs, X;
+    for (int k = 0; k < n; ++k) {
+      xs.push_back(std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * k / double(n - 1)));
+      X.push_back(scaled(chi2_of(model(e.name, xs.back(), false), nm, data, use), use));
+    }
+    const auto kb = static_cast<std::size_t>(std::min_element(X.begin(), X.end()) - X.begin());
+    Scan s{X[kb], xs[kb], xs[kb], xs[kb]};
+    for (std::size_t k = kb; k-- > 0 && X[k] <= X[kb] + 3.84;) s.lo = xs[k];
+    for (std::size_t k = kb + 1; k < xs.size() && X[k] <= X[kb] + 3.84; ++k) s.hi = xs[k];
+    return s;
+  };
+
+  const double X0 = scaled(f0, all_loads);
+  for (const auto& e : catalogue()) {
+    const Scan s = fit(e, all_loads);
+    Candidate c{e.name, s.x_best, s.lo, s.hi, s.best - X0 + std::log(r.n_eff)};
+    r.candidates.push_back(c);
+    r.log.push_back("candidate " + e.name + " = " + num(c.value) + " " + e.unit + " [" + num(c.ci_lo) + ", " +
+                    num(c.ci_hi) + "]: delta_BIC " + num(c.delta_bic));
+  }
+  std::sort(r.candidates.begin(), r.candidates.end(),
+            [](const Candidate& a, const Candidate& b) { return a.delta_bic < b.delta_bic; });
+  const Candidate& top = r.candidates.front();
+  if (top.delta_bic <= o.delta_bic_threshold) {
+    r.effect = top.effect;
+    r.parameter_name = top.effect;
+    r.value = top.value;
+    r.ci_lo = top.ci_lo;
+    r.ci_hi = top.ci_hi;
+    r.log.push_back("named " + top.effect + ": delta_BIC " + num(top.delta_bic) + " <= " + num(o.delta_bic_threshold));
+  } else {
+    r.log.push_back("none: the best candidate (" + top.effect + ", delta_BIC " + num(top.delta_bic) +
+                    ") does not reach " + num(o.delta_bic_threshold));
+  }
+
+  // Residuals of the base model by load and by displacement range; the curves for the report.
+  const ModelAt ext_train = r.effect == "none" ? base_train : model(r.effect, r.value, false);
+  for (std::size_t l = 0; l < data.size(); ++l) {
+    LoadResidual lr;
+    lr.normal_load_N = data[l].load;
+    const std::size_t n = data[l].x.size();
+    double ss = 0.0, s = 0.0, fl = 0.0, third[3] = {0, 0, 0};
+    int cnt[3] = {0, 0, 0}, used = 0;
+    const double xmax = data[l].x.back();
+    std::vector<CurvePoint> pts;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double res = data[l].f[k] - base_train.mean[l][k];
+      pts.push_back({data[l].x[k], data[l].f[k], base_train.mean[l][k], ext_train.mean[l][k], std::sqrt(nm.var[l][k])});
+      if (std::isnan(res)) continue;
+      ss += res * res;
+      s += res;
+      fl += nm.var[l][k];
+      ++used;
+      const int t = std::min(2, static_cast<int>(3.0 * data[l].x[k] / xmax));
+      third[t] += res;
+      ++cnt[t];
+    }
+    lr.rmse_N = used ? std::sqrt(ss / used) : nan;
+    lr.mean_N = used ? s / used : nan;
+    lr.noise_floor_N = used ? std::sqrt(fl / used) : nan;
+    lr.early_N = cnt[0] ? third[0] / cnt[0] : nan;
+    lr.middle_N = cnt[1] ? third[1] / cnt[1] : nan;
+    lr.late_N = cnt[2] ? third[2] / cnt[2] : nan;
+    r.residuals.push_back(lr);
+    r.training_points.push_back(std::move(pts));
+  }
+
+  // Gain: RMSE [N] of the base and the extended model on held-out data, or leave-one-load-out.
+  auto sq_err = [](const ModelAt& m, const std::vector<DataCurve>& d, std::size_t l, double& ss, std::size_t& n) {
+    for (std::size_t k = 0; k < d[l].x.size(); ++k)
+      if (!std::isnan(m.mean[l][k])) {
+        ss += std::pow(d[l].f[k] - m.mean[l][k], 2);
+        ++n;
+      }
+  };
+  double sb = 0.0, sa = 0.0;
+  std::size_t nb = 0, na = 0;
+  const Effect* named = nullptr;
+  static const auto cat = catalogue();
+  for (const auto& e : cat)
+    if (e.name == r.effect) named = &e;
+  if (held_out) {
+    r.gain_on = "held-out data";
+    const ModelAt before = evaluate(ring_check, ext0, check_data);
+    const ModelAt after = named ? model(r.effect, r.value, true) : before;
+    for (std::size_t l = 0; l < check_data.size(); ++l) {
+      sq_err(before, check_data, l, sb, nb);
+      sq_err(after, check_data, l, sa, na);
+    }
+  } else {
+    r.gain_on = "leave-one-load-out";
+    for (std::size_t l = 0; l < data.size(); ++l) {
+      sq_err(base_train, data, l, sb, nb);
+      if (!named) {
+        sq_err(base_train, data, l, sa, na);
+        continue;
+      }
+      std::vector<int> use(data.size(), 1);
+      use[l] = 0;
+      const Scan s = fit(*named, use);
+      sq_err(model(r.effect, s.x_best, false), data, l, sa, na);
+    }
+  }
+  r.rmse_before_N = nb ? std::sqrt(sb / double(nb)) : nan;
+  r.rmse_after_N = na ? std::sqrt(sa / double(na)) : nan;
+  r.log.push_back("gain on " + r.gain_on + ": RMSE " + num(r.rmse_before_N) + " N -> " + num(r.rmse_after_N) + " N");
+  return r;
+}
+
+}  // namespace dem::diagnosis

@@ -1,0 +1,85 @@
+#pragma once
+// What the simulation gets wrong (issue 7): compare a frozen base model with measured direct shear
+// curves, fit each catalogue effect's one parameter, rank the effects by an information criterion that
+// accounts for correlated residuals, name one only when it beats `none` clearly, and measure the gain.
+//
+// Residual model. At each measured point x of the curve at load L the base model gives the mean m(x)
+// of K packings' recorded curves. The residual F(x) - m(x) has two parts: the data's own noise
+// (sigma_n, estimated from the second differences of the measured curve) and the packing-to-packing
+// scatter of the DEM, s^2(x) (1 + 1/K) (the data come from a packing the model did not see). The
+// second part is smooth in x, so neighbouring residuals are correlated: the effective number of
+// independent points is n_eff = n (1 - rho) / (1 + rho), rho the lag-1 autocorrelation of the base
+// model's standardised residuals (Bayley & Hammersley 1946 for an AR(1) sequence).
+//
+// Criterion. chi2(theta) = sum (F - m_theta)^2 / v, scaled to independent points: X(theta) =
+// chi2 n_eff / n. BIC = X + k ln n_eff (Schwarz 1978; k = 1 parameter per effect, 0 for none), so
+// delta_BIC(effect) = X(theta*) - X_none + ln n_eff. Rule: the effect with the lowest delta_BIC is
+// named when delta_BIC <= -10 ("very strong" evidence on the Kass & Raftery 1995 scale); else none.
+// ci95: the parameter values with X <= X(theta*) + 3.84 (profile likelihood, one parameter).
+#include <string>
+#include <vector>
+
+#include "calibration/calibration.hpp"
+
+namespace dem::diagnosis {
+
+// The catalogue: effect names as in the [extensions] table, each with the range its parameter is
+// searched over (log-spaced, scanned on a grid, then refined).
+struct Effect {
+  std::string name;       // machine_compliance, seating_offset, rolling_resistance, box_friction
+  std::string unit;
+  double lo = 0.0, hi = 0.0;  // search range of the parameter
+  bool needs_dem = false;     // rolling_resistance changes the contacts: new DEM runs per value
+};
+std::vector<Effect> catalogue();
+// Sets the effect's parameter on a configuration (std::invalid_argument for an unknown name).
+void set_effect(ShearBoxConfig& c, const std::string& name, double value);
+
+struct Options {
+  std::vector<unsigned> seeds{107, 108, 109, 110};  // packings of the base model
+  std::vector<double> dem_grid{0.02, 0.04, 0.08, 0.12, 0.16, 0.24, 0.32};  // rolling_resistance values run
+  double delta_bic_threshold = -10.0;
+  int points_per_curve = 40;  // measured points used per curve (evenly spaced in displacement)
+};
+
+struct Candidate {
+  std::string effect;
+  double value = 0.0, ci_lo = 0.0, ci_hi = 0.0;
+  double delta_bic = 0.0;
+};
+
+struct LoadResidual {
+  double normal_load_N = 0.0;
+  double rmse_N = 0.0, mean_N = 0.0;  // base model against the data
+  double noise_floor_N = 0.0;         // rms of sqrt(v) over the points: what the packings alone explain
+  // by displacement range (thirds of the measured range): mean residual [N]
+  double early_N = 0.0, middle_N = 0.0, late_N = 0.0;
+};
+
+struct CurvePoint {
+  double x = 0.0, measured = 0.0, base = 0.0, extended = 0.0, sd = 0.0;
+};
+
+struct Result {
+  std::string effect = "none";
+  std::string parameter_name;
+  double value = 0.0, ci_lo = 0.0, ci_hi = 0.0;
+  std::vector<Candidate> candidates;  // best first
+  std::vector<LoadResidual> residuals;
+  double n_points = 0.0, n_eff = 0.0, rho = 0.0, noise_N = 0.0;
+  double rmse_before_N = 0.0, rmse_after_N = 0.0;
+  std::string gain_on;  // "held-out data" or "leave-one-load-out"
+  std::vector<std::vector<CurvePoint>> training_points;  // per load, for the report's plots
+  std::vector<std::string> log;
+};
+
+// Peaks-only data cannot be diagnosed this way (the curves carry the evidence): DiagnosisError says so.
+struct DiagnosisError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// check: held-out curves (empty normal_loads_N: leave-one-load-out on the training loads instead).
+Result diagnose(const calibration::Measured& train, const calibration::Measured& check, const ShearBoxConfig& base,
+                const Options& o, calibration::Simulator& sim);
+
+}  // namespace dem::diagnosis
