@@ -133,20 +133,36 @@ NoiseModel noise_model(const ModelAt& base, const std::vector<DataCurve>& data) 
   std::size_t count = 0;
   for (std::size_t l = 0; l < nl; ++l) {
     const std::size_t n = data[l].x.size();
-    std::vector<double> s2(n, 0.0);
+    // Scatter over the packings that reach the point (NaN where fewer than two do).
+    std::vector<double> s2(n, nan);
     for (std::size_t k = 0; k < n; ++k) {
-      double ss = 0.0;
-      for (std::size_t p = 0; p < np; ++p) ss += std::pow(base.packing[p][l][k] - base.mean[l][k], 2);
-      s2[k] = np > 1 ? ss / double(np - 1) : 0.0;
-    }
-    // Smooth the scatter over +-2 points (four packings give a rough variance per point).
-    nm.var[l].assign(n, 0.0);
-    const double floor2 = std::pow(1e-3 * std::max(1.0, *std::max_element(data[l].f.begin(), data[l].f.end())), 2);
-    for (std::size_t k = 0; k < n; ++k) {
-      double s = 0.0;
+      double sum = 0.0, ss = 0.0;
       int c = 0;
-      for (std::size_t q = k >= 2 ? k - 2 : 0; q <= std::min(n - 1, k + 2); ++q, ++c) s += s2[q];
-      const double pack = (s / c) * (1.0 + 1.0 / double(np));
+      for (std::size_t p = 0; p < np; ++p)
+        if (!std::isnan(base.packing[p][l][k])) {
+          sum += base.packing[p][l][k];
+          ++c;
+        }
+      if (c < 2) continue;
+      for (std::size_t p = 0; p < np; ++p)
+        if (!std::isnan(base.packing[p][l][k])) ss += std::pow(base.packing[p][l][k] - sum / c, 2);
+      s2[k] = ss / double(c - 1);
+    }
+    // Smooth the scatter over +-2 points (four packings give a rough variance per point); points beyond
+    // the base model's reach (e.g. data recorded through a compliant load train) take the last value.
+    nm.var[l].assign(n, nan);
+    const double floor2 = std::pow(1e-3 * std::max(1.0, *std::max_element(data[l].f.begin(), data[l].f.end())), 2);
+    double last = floor2;
+    for (std::size_t k = 0; k < n; ++k) {
+      double sum = 0.0;
+      int c = 0;
+      for (std::size_t q = k >= 2 ? k - 2 : 0; q <= std::min(n - 1, k + 2); ++q)
+        if (!std::isnan(s2[q])) {
+          sum += s2[q];
+          ++c;
+        }
+      const double pack = c ? (sum / c) * (1.0 + 1.0 / double(np)) : last;
+      last = pack;
       nm.var[l][k] = std::max(floor2, pack + data[l].noise_sd * data[l].noise_sd);
       frac += pack / nm.var[l][k];
       ++count;
@@ -157,6 +173,7 @@ NoiseModel noise_model(const ModelAt& base, const std::vector<DataCurve>& data) 
         auto dev = [&](std::size_t q) {
           return (base.packing[p][l][q] - base.mean[l][q]) * double(np) / double(np - 1);
         };
+        if (std::isnan(dev(k)) || std::isnan(dev(k + 1))) continue;
         num_ += dev(k) * dev(k + 1);
         den += dev(k) * dev(k);
       }
