@@ -116,7 +116,11 @@ ModelAt evaluate(const RingCurves& ring, const ShearBoxConfig::Extensions& ext, 
 ModelAt blend(const ModelAt& a, const ModelAt& b, double w) {
   ModelAt m = a;
   for (std::size_t l = 0; l < m.mean.size(); ++l)
-    for (std::size_t k = 0; k < m.mean[l].size(); ++k) m.mean[l][k] = (1.0 - w) * a.mean[l][k] + w * b.mean[l][k];
+    for (std::size_t k = 0; k < m.mean[l].size(); ++k) {
+      m.mean[l][k] = (1.0 - w) * a.mean[l][k] + w * b.mean[l][k];
+      for (std::size_t p = 0; p < m.packing.size(); ++p)
+        m.packing[p][l][k] = (1.0 - w) * a.packing[p][l][k] + w * b.packing[p][l][k];
+    }
   return m;
 }
 
@@ -187,14 +191,18 @@ struct Fit {
   double chi2 = 0.0;
   std::size_t n = 0;
 };
-Fit chi2_of(const ModelAt& m, const NoiseModel& nm, const std::vector<DataCurve>& data, const std::vector<int>& use) {
+// -2 ln L up to a constant, per point: (F - m)^2 / v_m + ln(v_m / v_base), with v_m the candidate model's
+// own packing scatter (an effect can change it: rolling resistance loosens the packing) and v_base
+// the base model's (so the base has no log term).
+Fit chi2_of(const ModelAt& m, const NoiseModel& base, const std::vector<DataCurve>& data, const std::vector<int>& use) {
+  const NoiseModel own = noise_model(m, data);
   Fit f;
   for (std::size_t l = 0; l < data.size(); ++l) {
     if (!use[l]) continue;
     for (std::size_t k = 0; k < data[l].x.size(); ++k) {
       const double mv = m.mean[l][k];
       if (std::isnan(mv)) continue;
-      f.chi2 += std::pow(data[l].f[k] - mv, 2) / nm.var[l][k];
+      f.chi2 += std::pow(data[l].f[k] - mv, 2) / own.var[l][k] + std::log(own.var[l][k] / base.var[l][k]);
       ++f.n;
     }
   }

@@ -11,8 +11,9 @@
 // independent points is n_eff = n (1 - rho) / (1 + rho), rho the lag-1 autocorrelation of the base
 // model's standardised residuals (Bayley & Hammersley 1946 for an AR(1) sequence).
 //
-// Criterion. chi2(theta) = sum (F - m_theta)^2 / v, scaled to independent points: X(theta) =
-// chi2 n_eff / n. BIC = X + k ln n_eff (Schwarz 1978; k = 1 parameter per effect, 0 for none), so
+// Criterion. chi2(theta) = sum (F - m_theta)^2 / v_theta + ln(v_theta / v_base) (Gaussian -2 ln L;
+// v_theta from the candidate's own packings, since an effect can change the scatter), scaled to
+// independent points: X(theta) = chi2 n_eff / n. BIC = X + k ln n_eff (Schwarz 1978; k = 1 parameter per effect, 0 for none), so
 // delta_BIC(effect) = X(theta*) - X_none + ln n_eff. Rule: the effect with the lowest delta_BIC is
 // named when delta_BIC <= -10 ("very strong" evidence on the Kass & Raftery 1995 scale); else none.
 // ci95: the parameter values with X <= X(theta*) + 3.84 (profile likelihood, one parameter).

@@ -107,7 +107,7 @@ std::string num(double v) {
 }  // namespace
 
 SeriesConfig read_series(const toml::table& root) {
-  require_known_keys(root, "", {"geometry", "particles", "material", "contact", "bonds", "protocol", "series", "output"});
+  require_known_keys(root, "", {"geometry", "particles", "material", "contact", "bonds", "protocol", "extensions", "series", "output"});
   const toml::table empty;
   SeriesConfig c;
   ShearBoxConfig& b = c.box;
