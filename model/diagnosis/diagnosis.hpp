@@ -38,7 +38,7 @@ void set_effect(ShearBoxConfig& c, const std::string& name, double value);
 
 struct Options {
   std::vector<unsigned> seeds{107, 108, 109, 110};  // packings of the base model
-  std::vector<double> dem_grid{0.02, 0.04, 0.08, 0.12, 0.16, 0.24, 0.32};  // rolling_resistance values run
+  std::vector<double> dem_grid{0.02, 0.04, 0.08, 0.12, 0.16, 0.24, 0.32, 0.48};  // rolling_resistance values run
   double delta_bic_threshold = -10.0;
   int points_per_curve = 40;  // measured points used per curve (evenly spaced in displacement)
 };
