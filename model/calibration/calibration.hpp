@@ -12,11 +12,12 @@
 //      measured peak at one load, or by a bracketing minimiser (GSL Brent) of the squared peak
 //      errors over all loads;
 //   6. (beyond the paper, optional) the ball-ball friction coefficient from the envelope's slope.
-// With curves, steps 1 and 5 are solved together (Gauss-Newton in ln G, ln R_B): the gradient depends on
-// the bonds and the peaks on the stiffness, and solving them one after the other converges slowly
-// (measured on the synthetic truth: two alternations left R_B +25 ... +68 % off). Every probe runs the same packings (common random numbers), so the root finders see a smooth
-// function of the parameter; each packing is also calibrated on its own, and the spread of those
-// values gives the reported 95 % interval.
+// With curves, steps 1 and 5 are solved together (Gauss-Newton in ln G, ln R_B): the gradient depends
+// on the bonds and the peaks on the stiffness, and solving them one after the other converges slowly
+// (measured on the synthetic truth: two alternations left R_B +25 ... +68 % off). Every probe runs the
+// same packings, settled at the base G (common random numbers), so the solvers see a smooth function of
+// the parameters; each packing is also calibrated on its own, and the spread of those values gives the
+// reported 95 % interval.
 #include <atomic>
 #include <cstdint>
 #include <stdexcept>
