@@ -242,7 +242,10 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
       for (std::size_t l = 0; l < loads.size(); ++l) (l < data.size() ? tr : ch)[p].push_back(all[p][l]);
     return std::pair{tr, ch};
   };
-  const auto [ring_train, ring_check] = run(ring_cfg);
+  // (named variables, not a structured binding: the lambdas below capture them, which clang 14 refuses)
+  const auto base_runs = run(ring_cfg);
+  const RingCurves& ring_train = base_runs.first;
+  const RingCurves& ring_check = base_runs.second;
   const auto& ext0 = base.extensions;
   const ModelAt base_train = evaluate(ring_train, ext0, data);
   const NoiseModel nm = noise_model(base_train, data);
