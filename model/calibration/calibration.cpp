@@ -110,6 +110,15 @@ double brent_min(const std::function<double(double)>& f, double a, double m, dou
 double shear_modulus(const ShearBoxConfig& c) { return c.soil.shear_modulus(); }
 }  // namespace
 
+std::vector<ShearBoxConfig> with_packings(const ShearBoxConfig& c, const std::vector<unsigned>& seeds) {
+  std::vector<ShearBoxConfig> v;
+  for (unsigned s : seeds) {
+    v.push_back(c);
+    v.back().seed = s;
+  }
+  return v;
+}
+
 void set_shear_modulus(ShearBoxConfig& c, double G) {
   c.soil.young_modulus = 2.0 * G * (1.0 + c.soil.poisson_ratio);  // E = 2 G (1 + nu)
 }
@@ -278,15 +287,7 @@ Result calibrate(const Measured& m, const ShearBoxConfig& base, const Options& o
   if (!(cur.settle_shear_modulus > 0.0)) cur.settle_shear_modulus = base.soil.shear_modulus();
   const auto& loads = m.normal_loads_N;
   const std::size_t nl = loads.size(), np = o.seeds.size();
-  auto packings = [&](const ShearBoxConfig& c) {
-    std::vector<ShearBoxConfig> v;
-    for (unsigned s : o.seeds) {
-      ShearBoxConfig p = c;
-      p.seed = s;
-      v.push_back(p);
-    }
-    return v;
-  };
+  auto packings = [&](const ShearBoxConfig& c) { return with_packings(c, o.seeds); };
   auto peaks = [&](const ShearBoxConfig& c, const std::vector<double>& at) {
     const auto curves = sim.shear(packings(c), at);
     std::vector<std::vector<double>> pk(np, std::vector<double>(at.size()));

@@ -128,6 +128,9 @@ struct CalibrationError : std::runtime_error {
 
 Result calibrate(const Measured& m, const ShearBoxConfig& base, const Options& o, Simulator& sim);
 
+// The configuration once per packing seed (the packings every probe of a calibration or diagnosis runs).
+std::vector<ShearBoxConfig> with_packings(const ShearBoxConfig& c, const std::vector<unsigned>& seeds);
+
 // G with the Poisson ratio held (E = 2 G (1 + nu)).
 void set_shear_modulus(ShearBoxConfig& c, double G);
 

@@ -230,13 +230,7 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
   ShearBoxConfig ring_cfg = base;  // the DEM part; the load train is applied to its curves
   ring_cfg.extensions.machine_compliance = ring_cfg.extensions.seating_offset = ring_cfg.extensions.box_friction = 0.0;
   auto run = [&](const ShearBoxConfig& c) {
-    std::vector<ShearBoxConfig> pk;
-    for (unsigned s : o.seeds) {
-      ShearBoxConfig p = c;
-      p.seed = s;
-      pk.push_back(p);
-    }
-    const auto all = sim.shear(pk, loads);
+    const auto all = sim.shear(calibration::with_packings(c, o.seeds), loads);
     RingCurves tr(all.size()), ch(all.size());
     for (std::size_t p = 0; p < all.size(); ++p)
       for (std::size_t l = 0; l < loads.size(); ++l) (l < data.size() ? tr : ch)[p].push_back(all[p][l]);
