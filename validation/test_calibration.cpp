@@ -137,6 +137,50 @@ TEST_CASE("calibration with peaks only keeps the configured shear modulus", "[va
   CHECK(said);
 }
 
+TEST_CASE("step 5 by least squares brackets a minimum next to the end of the bond-radius range", "[validation]") {
+  ClosedFormSimulator sim;
+  ShearBoxConfig base;  // radius_min 2 mm: the bracket ends at 2 x 2 mm
+  base.shear_distance = 0.03;  // long enough for the closed form's curves to reach peaks of ~800 N
+  Options o;
+  o.area_m2 = 3.217e-3;
+  o.seeds = {101, 102};
+  ShearBoxConfig truth = base;
+  truth.seed = 900;
+  truth.bond.radius = 3.8e-3;
+  const Result r = calibrate(measured_from(sim, truth, {200, 400, 600}, false), base, o, sim);
+  CHECK(r.bond_radius_m.value == Approx(3.8e-3).epsilon(0.05));
+  // Every probe is kept, by radius, inside the bracket.
+  REQUIRE(r.bond_radius_response.size() >= 3);
+  for (std::size_t k = 1; k < r.bond_radius_response.size(); ++k)
+    CHECK(r.bond_radius_response[k].bond_radius_m > r.bond_radius_response[k - 1].bond_radius_m);
+  CHECK(r.bond_radius_response.back().bond_radius_m <= 4e-3 * (1 + 1e-12));
+  // Beyond the end: refused, with the radius it reached.
+  truth.bond.radius = 4.6e-3;
+  CHECK_THROWS_WITH(calibrate(measured_from(sim, truth, {200, 400, 600}, false), base, o, sim),
+                    Catch::Contains("end of the bond-radius bracket") && Catch::Contains("R_B = 0.004"));
+}
+
+TEST_CASE("leave-one-out refit of step 5 on its probes' peaks", "[validation]") {
+  ClosedFormSimulator sim;
+  ShearBoxConfig base, truth;
+  truth.seed = 900;
+  truth.bond.radius = 2.2e-3;
+  const std::vector<double> loads{200, 400, 600};
+  const Measured m = measured_from(sim, truth, loads, false);
+  Options o;
+  o.area_m2 = 3.217e-3;
+  o.seeds = {101, 102, 103};
+  const Result r = calibrate(m, base, o, sim);
+  // Any two of the loads fit the same radius in the closed form (up to the packings' mean scatter).
+  for (std::size_t l = 0; l < loads.size(); ++l)
+    CHECK(refit_bond_radius(r.bond_radius_response, m.peak_shear_force_N, l) == Approx(r.bond_radius_m.value).epsilon(0.03));
+  // The interpolant between two probes: peaks 100 and 200 N at 1 and e mm, measured 150 N -> e^0.5 mm.
+  const std::vector<ResponsePoint> line{{1e-3, {{100, 100}}}, {std::exp(1.0) * 1e-3, {{200, 200}}}, {1e-2, {{400, 400}}}};
+  CHECK(refit_bond_radius(line, {150, 150}, 0) == Approx(std::exp(0.5) * 1e-3).epsilon(1e-3));
+  // A minimum at the end of the probed radii cannot be told: 0.
+  CHECK(refit_bond_radius(line, {500, 500}, 1) == 0.0);
+}
+
 TEST_CASE("calibration refuses what it cannot fit, saying why", "[validation]") {
   ClosedFormSimulator sim;
   ShearBoxConfig base;

@@ -122,21 +122,30 @@ int run_calibrate(CalibrateOptions o) {
   std::printf("shearbox calibrate: %zu loads (%s), %d packing(s) (seeds %u ...), step 5 by %s\n", loads.size(),
               m.curves.empty() ? "peaks only" : "curves", o.packings, opt.seeds.front(), o.fit.c_str());
   dem::calibration::Result r;
-  std::vector<double> loo_error;
+  std::vector<double> loo_error, loo_radius;
+  std::vector<std::string> loo_how;
   try {
     r = dem::calibration::calibrate(m, cfg.box, opt, sim);
     if (o.leave_one_out && loads.size() >= 3)
       for (std::size_t l = 0; l < loads.size(); ++l) {
-        const auto rl = dem::calibration::calibrate(without(m, l), cfg.box, opt, sim);
-        std::vector<dem::ShearBoxConfig> packs;
-        for (unsigned s : opt.seeds) {
-          dem::ShearBoxConfig c = rl.calibrated;
-          c.seed = s;
-          packs.push_back(c);
+        // Peaks only, least squares: step 5 is refitted on the peaks its probes measured (no new
+        // probes); otherwise, or when that minimum is at the end of the probed radii, the whole
+        // calibration is rerun without the load. Either way the held-out load is then simulated.
+        dem::ShearBoxConfig cl = r.calibrated;
+        const double rb = r.bond_radius_response.empty()
+                              ? 0.0
+                              : dem::calibration::refit_bond_radius(r.bond_radius_response, m.peak_shear_force_N, l);
+        if (rb > 0.0) {
+          cl.bond.radius = rb;
+          loo_how.push_back("step 5 refitted on its probes' peaks");
+        } else {
+          cl = dem::calibration::calibrate(without(m, l), cfg.box, opt, sim).calibrated;
+          loo_how.push_back("calibration rerun");
         }
+        loo_radius.push_back(cl.bond.radius);
         double pk = 0.0;
-        for (const auto& per : sim.shear(packs, {loads[l]}))
-          pk += dem::calibration::curve_peak(per[0], opt.peak_window) / double(packs.size());
+        for (const auto& per : sim.shear(dem::calibration::with_packings(cl, opt.seeds), {loads[l]}))
+          pk += dem::calibration::curve_peak(per[0], opt.peak_window) / double(opt.seeds.size());
         loo_error.push_back(pk / m.peak_shear_force_N[l] - 1.0);
       }
   } catch (const dem::Interrupted&) {
@@ -176,6 +185,8 @@ int run_calibrate(CalibrateOptions o) {
     std::printf("%8g %12.2f %14.2f %9.1f%% %15s\n", loads[l], m.peak_shear_force_N[l], r.simulated_peak_N[l],
                 100.0 * (r.simulated_peak_N[l] / m.peak_shear_force_N[l] - 1.0),
                 l < loo_error.size() ? (std::to_string(100.0 * loo_error[l]).substr(0, 6) + " %").c_str() : "-");
+  for (std::size_t l = 0; l < loo_radius.size(); ++l)
+    std::printf("  leave-one-out without %g N: R_B = %.4g m (%s)\n", loads[l], loo_radius[l], loo_how[l].c_str());
   std::printf("\nTable 3 (Mohr-Coulomb on %.4e m^2)\n%-22s %12s %12s\n", opt.area_m2, "", "measured", "calibrated");
   std::printf("%-22s %12.4g %12.4g\n%-22s %12.2f %12.2f\n", "cohesion [Pa]", mc_meas.cohesion_Pa, mc_sim.cohesion_Pa,
               "friction angle [deg]", mc_meas.friction_angle_deg, mc_sim.friction_angle_deg);
@@ -221,6 +232,8 @@ int run_calibrate(CalibrateOptions o) {
           {"fit", o.fit},
           {"seeds", opt.seeds},
           {"leave_one_out_relative_error", loo_error},
+          {"leave_one_out_bond_radius_m", loo_radius},
+          {"leave_one_out_method", loo_how},
           {"steps", r.log},
           {"shear_tests_run", dem_sim.tests_run()}}}};
     dem::io::write_atomic((fs::path(o.out) / "summary.json").string(), summary.dump(2) + "\n");

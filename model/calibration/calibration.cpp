@@ -107,8 +107,81 @@ double brent_min(const std::function<double(double)>& f, double a, double m, dou
   return x;
 }
 
+// A bracket a < m < b of a minimum of f (f(m) below f(a) and f(b)) found by walking downhill from x0
+// in steps of `step` growing by 1.6 (Press et al., Numerical Recipes, mnbrak), never leaving [lo, hi].
+// At an end with f still falling, the interval next to it is halved until a point below the end turns
+// up (found) or the interval is narrower than `width` (not found: the minimum is at the end, m).
+struct Bracket {
+  double a = 0, m = 0, b = 0, fm = 0;
+  bool found = false;
+};
+Bracket bracket_minimum(const std::function<double(double)>& f, double x0, double step, double lo, double hi,
+                        double width) {
+  double xa = x0, fa = f(x0);
+  double xb = std::clamp(x0 + step, lo, hi);
+  if (xb == xa) xb = std::clamp(x0 - step, lo, hi);
+  double fb = f(xb);
+  if (fb > fa) {
+    std::swap(xa, xb);
+    std::swap(fa, fb);
+  }
+  for (;;) {  // f(xb) <= f(xa): keep going from xa through xb
+    const double xc = std::clamp(xb + 1.6 * (xb - xa), lo, hi);
+    if (xc == xb) break;  // xb is at the end of [lo, hi]
+    const double fc = f(xc);
+    if (fc > fb) return {std::min(xa, xc), xb, std::max(xa, xc), fb, true};
+    xa = xb;
+    fa = fb;
+    xb = xc;
+    fb = fc;
+  }
+  while (std::abs(xb - xa) > width) {
+    const double xm = 0.5 * (xa + xb), fm = f(xm);
+    if (fm < fb) return {std::min(xa, xb), xm, std::max(xa, xb), fm, true};
+    xa = xm;
+    fa = fm;
+  }
+  return {std::min(xa, xb), xb, std::max(xa, xb), fb, false};
+}
+
 double shear_modulus(const ShearBoxConfig& c) { return c.soil.shear_modulus(); }
 }  // namespace
+
+double refit_bond_radius(const std::vector<ResponsePoint>& response, const std::vector<double>& measured_peak_N,
+                         std::size_t left_out) {
+  if (response.size() < 3) return 0.0;
+  const std::size_t nl = measured_peak_N.size();
+  std::vector<double> lx;
+  std::vector<std::vector<double>> mean_peak;  // [probe][load]
+  for (const auto& pt : response) {
+    lx.push_back(std::log(pt.bond_radius_m));
+    std::vector<double> mp(nl, 0.0);
+    for (const auto& per : pt.peak_N)
+      for (std::size_t l = 0; l < nl; ++l) mp[l] += per[l] / double(pt.peak_N.size());
+    mean_peak.push_back(mp);
+  }
+  auto sse = [&](double x) {  // x in [lx.front(), lx.back()]
+    std::size_t k = 0;
+    while (k + 2 < lx.size() && x > lx[k + 1]) ++k;
+    const double w = (x - lx[k]) / (lx[k + 1] - lx[k]);
+    double s = 0.0;
+    for (std::size_t l = 0; l < nl; ++l) {
+      if (l == left_out) continue;
+      const double p = (1.0 - w) * mean_peak[k][l] + w * mean_peak[k + 1][l];
+      s += std::pow(p / measured_peak_N[l] - 1.0, 2);
+    }
+    return s;
+  };
+  const int n = 2000;
+  int best = 0;
+  double fbest = sse(lx.front());
+  for (int i = 1; i <= n; ++i) {
+    const double f = sse(lx.front() + (lx.back() - lx.front()) * i / double(n));
+    if (f < fbest) fbest = f, best = i;
+  }
+  if (best == 0 || best == n) return 0.0;
+  return std::exp(lx.front() + (lx.back() - lx.front()) * best / double(n));
+}
 
 std::vector<ShearBoxConfig> with_packings(const ShearBoxConfig& c, const std::vector<unsigned>& seeds) {
   std::vector<ShearBoxConfig> v;
@@ -573,7 +646,8 @@ Result calibrate(const Measured& m, const ShearBoxConfig& base, const Options& o
       return;
     }
     // Least squares over all loads: GSL Brent minimiser of the sum of squared relative peak errors in
-    // log R, bracketed on a 9-point grid.
+    // log R, bracketed by walking downhill from the configured radius (steps of 0.5 in ln R growing
+    // by 1.6, as Numerical Recipes' mnbrak) inside [rmin, rmax].
     std::vector<std::pair<double, std::vector<std::vector<double>>>> seen;
     auto residuals = [&](double lx) {
       for (const auto& [x, pk] : seen)
@@ -592,21 +666,17 @@ Result calibrate(const Measured& m, const ShearBoxConfig& base, const Options& o
     };
     auto F = [&](double lx) { return sse_of(residuals(lx)); };
     const double a = std::log(rmin), b = std::log(rmax);
-    std::vector<double> grid, fg;
-    const int points = 9;
-    for (int k = 0; k < points; ++k) {
-      grid.push_back(a + (b - a) * k / double(points - 1));
-      fg.push_back(F(grid.back()));
-    }
-    const auto best = static_cast<std::size_t>(std::min_element(fg.begin(), fg.end()) - fg.begin());
-    if (best == 0 || best + 1 == grid.size())
+    const Bracket br = bracket_minimum(
+        F, std::clamp(std::log(cur.bond.radius_is_factor ? cur.bond.radius * cur.radius_min : cur.bond.radius), a, b),
+        0.5, a, b, 1e-2);
+    if (!br.found)
       throw CalibrationError("step 5: the squared peak error is smallest at the end of the bond-radius bracket (R_B = " +
-                             num(std::exp(grid[best])) + " m of " + num(rmin) + " ... " + num(rmax) +
+                             num(std::exp(br.m)) + " m of " + num(rmin) + " ... " + num(rmax) +
                              " m); widen the bracket or check the data");
-    const double lx = brent_min(F, grid[best - 1], grid[best], grid[best + 1], fg[best], o.tolerance, o.max_iterations);
+    const double lx = brent_min(F, br.a, br.m, br.b, br.fm, o.tolerance, o.max_iterations);
     // Per packing: one Gauss-Newton step from the joint minimum with the joint sensitivities.
     const auto at = residuals(lx);
-    double h = 0.1;
+    const double h = lx + 0.1 <= b ? 0.1 : -0.1;  // the sensitivity probe stays inside the bracket
     const auto up = residuals(lx + h);
     std::vector<double> per;
     for (std::size_t p = 0; p < np; ++p) {
@@ -621,6 +691,10 @@ Result calibrate(const Measured& m, const ShearBoxConfig& base, const Options& o
       per.push_back(std::exp(lx - (den > 0.0 ? num_ / den : 0.0)));
     }
     cur.bond.radius = std::exp(lx);
+    r.bond_radius_response.clear();
+    for (const auto& [x, pk] : seen) r.bond_radius_response.push_back({std::exp(x), pk});
+    std::sort(r.bond_radius_response.begin(), r.bond_radius_response.end(),
+              [](const ResponsePoint& u, const ResponsePoint& v) { return u.bond_radius_m < v.bond_radius_m; });
     r.bond_radius_m = estimate_over_packings(per);
     r.bond_radius_m.value = cur.bond.radius;
     r.log.push_back("step 5: bond radius [m] by least squares over all loads: " + num(cur.bond.radius) + " after " +

@@ -98,7 +98,9 @@ struct Options {
   double area_m2 = 0.0;                  // shear area of the cohesion (step 2)
   double gradient_range_m = 1e-3;        // step 1: displacement range of the initial gradient
   double shear_modulus_min = 2e5, shear_modulus_max = 5e7;  // step 1 bracket [Pa]
-  double bond_radius_min_factor = 0.05, bond_radius_max_factor = 1.5;  // step 5 bracket x radius_min
+  // Step 5 bracket x radius_min. Up to twice the smallest radius: the measured soil's cohesion needs
+  // bonds wider than the smallest spheres (README, Calibration).
+  double bond_radius_min_factor = 0.05, bond_radius_max_factor = 2.0;
   int peak_window = 5;                   // moving-average window of the peak (as the series)
   // Step 2: "cohesion" (the paper: tau_c = the measured cohesion, sigma_c = 2 tau_c) or "configured"
   // (the base's strengths are kept, e.g. measured on bonded specimens, or a synthetic truth's).
@@ -109,6 +111,12 @@ struct Options {
   int joint_iterations = 4;              // Gauss-Newton iterations of the joint steps 1 + 5 (last two pooled)
 };
 
+// One probe of step 5 (peaks only, least squares): a bond radius and the peaks it gave [packing][load].
+struct ResponsePoint {
+  double bond_radius_m = 0.0;
+  std::vector<std::vector<double>> peak_N;
+};
+
 struct Result {
   Estimate shear_modulus_Pa, bond_radius_m;
   double bond_shear_strength_Pa = 0.0, bond_normal_strength_Pa = 0.0, contact_radius_factor = 0.0;
@@ -117,6 +125,7 @@ struct Result {
   bool shear_modulus_fitted = false, friction_fitted = false;
   std::vector<double> simulated_peak_N;  // of the calibrated model, mean over the packings
   std::vector<std::vector<double>> simulated_peak_per_packing_N;
+  std::vector<ResponsePoint> bond_radius_response;  // step 5's probes by radius (peaks only, least squares)
   std::vector<std::string> log;          // what each step did, in order
   ShearBoxConfig calibrated;
 };
@@ -127,6 +136,13 @@ struct CalibrationError : std::runtime_error {
 };
 
 Result calibrate(const Measured& m, const ShearBoxConfig& base, const Options& o, Simulator& sim);
+
+// Step 5 (least squares) again without load `left_out`, on the peaks step 5 measured: each load's
+// packing-mean peak interpolated linearly in ln R_B between the probes, the sum of squared relative
+// errors over the other loads minimised on that interpolant. Returns R_B [m], or 0 when the minimum is
+// at the end of the probed radii (the interpolant cannot tell; rerun the calibration without the load).
+double refit_bond_radius(const std::vector<ResponsePoint>& response, const std::vector<double>& measured_peak_N,
+                         std::size_t left_out);
 
 // The configuration once per packing seed (the packings every probe of a calibration or diagnosis runs).
 std::vector<ShearBoxConfig> with_packings(const ShearBoxConfig& c, const std::vector<unsigned>& seeds);
