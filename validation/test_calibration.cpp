@@ -5,9 +5,12 @@
 // reproduce the measured peaks; with peaks only it must keep the configured G and say so.
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cmath>
 
 #include "calibration/calibration.hpp"
+#include "io/shear_config.hpp"
+#include "io/toml_config.hpp"
 
 using namespace dem;
 using namespace dem::calibration;
@@ -196,4 +199,38 @@ TEST_CASE("calibration refuses what it cannot fit, saying why", "[validation]") 
   high.peak_shear_force_N = {5000, 5100};
   o.fit = "one_load";
   CHECK_THROWS_WITH(calibrate(high, base, o, sim), Catch::Contains("no root in the bracket"));
+}
+
+TEST_CASE("the parallel simulator keeps each test as it finishes and recalls it", "[validation]") {
+  // The golden small rig, two loads on one thread; the store raises the stop after the first test:
+  // that test is kept and the second is interrupted. The second call recalls the first, runs only the
+  // second, and both curves equal those of an uninterrupted run.
+  const auto cfg = dem::io::read_series(dem::io::parse_toml(std::string(SHEARBOX_DATA_DIR) + "/golden/small.toml"));
+  const std::vector<double> loads{60.0, 100.0};
+  std::atomic<bool> stop{false};
+  ParallelSimulator sim(1, &stop);
+  std::vector<std::pair<double, Curve>> kept;
+  sim.set_store({[&](const ShearBoxConfig&, double load, Curve& c) {
+                   for (const auto& [l, k] : kept)
+                     if (l == load) return c = k, true;
+                   return false;
+                 },
+                 [&](const ShearBoxConfig&, double load, const Curve& c) {
+                   kept.emplace_back(load, c);
+                   stop.store(true);
+                 }});
+  CHECK_THROWS_AS(sim.shear({cfg.box}, loads), dem::Interrupted);
+  REQUIRE(kept.size() == 1);
+  CHECK(kept[0].first == 60.0);
+  CHECK(sim.tests_run() == 1);
+  stop.store(false);
+  const auto again = sim.shear({cfg.box}, loads);
+  CHECK(sim.tests_recalled() == 1);
+  CHECK(sim.tests_run() == 2);
+  ParallelSimulator plain(1);
+  const auto ref = plain.shear({cfg.box}, loads);
+  for (std::size_t l = 0; l < loads.size(); ++l) {
+    CHECK(again[0][l].shear_force_N == ref[0][l].shear_force_N);
+    CHECK(again[0][l].displacement_m == ref[0][l].displacement_m);
+  }
 }

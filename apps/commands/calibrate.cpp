@@ -111,13 +111,13 @@ int run_calibrate(CalibrateOptions o) {
   std::signal(SIGINT, calibrate_request_stop);
   std::signal(SIGTERM, calibrate_request_stop);
   dem::calibration::ParallelSimulator dem_sim(cfg.threads, &calibrate_stop);
-  std::unique_ptr<JournalSimulator> journal;
+  std::unique_ptr<ProbeJournal> journal;
   if (!o.out.empty()) {
     fs::create_directories(o.out);
     dem::io::write_atomic((fs::path(o.out) / "command.json").string(), options_json(o).dump(2) + "\n");
-    journal = std::make_unique<JournalSimulator>(dem_sim, fs::path(o.out) / "probes", cfg);
+    journal = std::make_unique<ProbeJournal>(dem_sim, fs::path(o.out) / "probes", cfg);
   }
-  dem::calibration::Simulator& sim = journal ? static_cast<dem::calibration::Simulator&>(*journal) : dem_sim;
+  dem::calibration::Simulator& sim = dem_sim;
   const auto& loads = m.normal_loads_N;
   std::printf("shearbox calibrate: %zu loads (%s), %d packing(s) (seeds %u ...), step 5 by %s\n", loads.size(),
               m.curves.empty() ? "peaks only" : "curves", o.packings, opt.seeds.front(), o.fit.c_str());
@@ -128,11 +128,11 @@ int run_calibrate(CalibrateOptions o) {
     r = dem::calibration::calibrate(m, cfg.box, opt, sim);
     if (o.leave_one_out && loads.size() >= 3)
       for (std::size_t l = 0; l < loads.size(); ++l) {
-        // Peaks only, least squares: step 5 is refitted on the peaks its probes measured (no new
-        // probes); otherwise, or when that minimum is at the end of the probed radii, the whole
-        // calibration is rerun without the load. Either way the held-out load is then simulated.
+        // Peaks only, least squares, no step 6: step 5 is refitted on the peaks its probes measured
+        // (no new probes); otherwise, or when that minimum is at the end of the probed radii, the
+        // whole calibration is rerun without the load. Either way the held-out load is then simulated.
         dem::ShearBoxConfig cl = r.calibrated;
-        const double rb = r.bond_radius_response.empty()
+        const double rb = r.bond_radius_response.empty() || o.fit_friction  // step 6 saw every load
                               ? 0.0
                               : dem::calibration::refit_bond_radius(r.bond_radius_response, m.peak_shear_force_N, l);
         if (rb > 0.0) {

@@ -61,7 +61,8 @@ int run_diagnose(const DiagnoseOptions& o) {
   std::signal(SIGINT, diagnose_request_stop);
   std::signal(SIGTERM, diagnose_request_stop);
   dem::calibration::ParallelSimulator dem_sim(cfg.threads, &diagnose_stop);
-  JournalSimulator sim(dem_sim, work / "probes", cfg);
+  ProbeJournal journal(dem_sim, work / "probes", cfg);
+  dem::calibration::Simulator& sim = dem_sim;
   dem::diagnosis::Result r;
   try {
     r = dem::diagnosis::diagnose(train, check, cfg.box, opt, sim);
@@ -93,7 +94,7 @@ int run_diagnose(const DiagnoseOptions& o) {
                               {"mean_by_range_N", {{"first_third", lr.early_N}, {"second_third", lr.middle_N},
                                                    {"last_third", lr.late_N}}}});
   j["log"] = r.log;
-  j["tests"] = {{"run", dem_sim.tests_run()}, {"from_journal", sim.reused()}};
+  j["tests"] = {{"run", dem_sim.tests_run()}, {"from_journal", journal.reused()}};
 
   // The human-readable report and the residual plot beside the JSON.
   fs::path stem = fs::path(o.json_out);

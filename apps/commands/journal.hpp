@@ -16,32 +16,26 @@
 namespace shearbox {
 
 // The probe journal: every finished shear test of the calibration is kept in DIR/probes/ under the
-// hash of its full configuration and load (the text is stored too and compared on reuse). A rerun of
-// the same command on the same DIR (or --resume DIR) replays the deterministic probe sequence and
-// finds each finished test there instead of running it again, so it ends with the same numbers.
-class JournalSimulator : public dem::calibration::Simulator {
+// hash of its full configuration and load (the text is stored too and compared on reuse), as soon as
+// it finishes. A rerun of the same command on the same DIR (or --resume DIR) replays the
+// deterministic probe sequence and finds each finished test there instead of running it again, so it
+// ends with the same numbers; a killed run loses only the tests that were running.
+class ProbeJournal {
  public:
-  JournalSimulator(dem::calibration::Simulator& inner, std::filesystem::path dir, dem::io::SeriesConfig base)
-      : inner_(inner), dir_(std::move(dir)), base_(std::move(base)) {
+  ProbeJournal(dem::calibration::ParallelSimulator& sim, std::filesystem::path dir, dem::io::SeriesConfig base)
+      : sim_(sim), dir_(std::move(dir)), base_(std::move(base)) {
     std::filesystem::create_directories(dir_);
+    sim_.set_store({[this](const dem::ShearBoxConfig& c, double load, dem::calibration::Curve& curve) {
+                      return read(key(c, load), curve);
+                    },
+                    [this](const dem::ShearBoxConfig& c, double load, const dem::calibration::Curve& curve) {
+                      write(key(c, load), curve);
+                    }});
   }
-  dem::Sample sample(const dem::ShearBoxConfig& c) override { return inner_.sample(c); }
-  std::vector<std::vector<dem::calibration::Curve>> shear(const std::vector<dem::ShearBoxConfig>& packings,
-                                                          const std::vector<double>& loads) override {
-    std::vector<std::vector<dem::calibration::Curve>> out(packings.size(), std::vector<dem::calibration::Curve>(loads.size()));
-    bool all = true;
-    for (std::size_t p = 0; p < packings.size(); ++p)
-      for (std::size_t l = 0; l < loads.size(); ++l) all = read(key(packings[p], loads[l]), out[p][l]) && all;
-    if (all) {
-      reused_ += packings.size() * loads.size();
-      return out;
-    }
-    out = inner_.shear(packings, loads);
-    for (std::size_t p = 0; p < packings.size(); ++p)
-      for (std::size_t l = 0; l < loads.size(); ++l) write(key(packings[p], loads[l]), out[p][l]);
-    return out;
-  }
-  std::size_t reused() const { return reused_; }
+  ~ProbeJournal() { sim_.set_store({}); }
+  ProbeJournal(const ProbeJournal&) = delete;
+  ProbeJournal& operator=(const ProbeJournal&) = delete;
+  std::size_t reused() const { return sim_.tests_recalled(); }
 
  private:
   std::string key(const dem::ShearBoxConfig& c, double load) const {
@@ -67,25 +61,34 @@ class JournalSimulator : public dem::calibration::Simulator {
     const auto split = text.find(marker);
     if (split == std::string::npos || text.substr(0, split) != k) return false;
     std::istringstream rows(text.substr(split + marker.size()));
-    double x, f;
-    char comma;
-    while (rows >> x >> comma >> f) {
+    std::string line;
+    while (std::getline(rows, line)) {  // x,F[,dilation]
+      std::istringstream row(line);
+      double x, f, dz;
+      char comma;
+      if (!(row >> x >> comma >> f)) break;
       c.displacement_m.push_back(x);
       c.shear_force_N.push_back(f);
+      if (row >> comma >> dz) c.dilation_m.push_back(dz);
     }
+    if (c.dilation_m.size() != c.displacement_m.size()) c.dilation_m.clear();
     return !c.displacement_m.empty();
   }
   void write(const std::string& k, const dem::calibration::Curve& c) const {
     std::ostringstream o;
     o.precision(17);
     o << k << "\n#end-of-key\n";
-    for (std::size_t n = 0; n < c.displacement_m.size(); ++n) o << c.displacement_m[n] << ',' << c.shear_force_N[n] << '\n';
+    const bool dz = c.dilation_m.size() == c.displacement_m.size();
+    for (std::size_t n = 0; n < c.displacement_m.size(); ++n) {
+      o << c.displacement_m[n] << ',' << c.shear_force_N[n];
+      if (dz) o << ',' << c.dilation_m[n];
+      o << '\n';
+    }
     dem::io::write_atomic(file(k).string(), o.str());
   }
-  dem::calibration::Simulator& inner_;
+  dem::calibration::ParallelSimulator& sim_;
   std::filesystem::path dir_;
   dem::io::SeriesConfig base_;
-  std::size_t reused_ = 0;
 };
 
 inline dem::calibration::Measured to_measured(const dem::io::MeasuredData& d) {

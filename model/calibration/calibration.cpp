@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cmath>
 #include <functional>
+#include <mutex>
 #include <numeric>
 #include <random>
 #include <sstream>
@@ -299,13 +300,23 @@ Sample ParallelSimulator::sample(const ShearBoxConfig& c) {
 
 std::vector<std::vector<Curve>> ParallelSimulator::shear(const std::vector<ShearBoxConfig>& packings,
                                                          const std::vector<double>& loads) {
-  // Settle the packings not seen before, in parallel, then shear every (packing, load) in parallel.
+  // The tests the store does not have; the packings they need, settled once each (in parallel) if not
+  // seen before; then those tests, in parallel, each kept as it finishes.
+  std::vector<std::vector<Curve>> out(packings.size(), std::vector<Curve>(loads.size()));
+  std::vector<std::pair<std::size_t, std::size_t>> todo;
+  for (std::size_t p = 0; p < packings.size(); ++p)
+    for (std::size_t l = 0; l < loads.size(); ++l) {
+      if (store_.recall && store_.recall(packings[p], loads[l], out[p][l])) ++recalled_;
+      else todo.emplace_back(p, l);
+    }
+  if (todo.empty()) return out;
   std::vector<std::size_t> missing;
   for (std::size_t p = 0; p < packings.size(); ++p) {
-    bool have = false;
+    bool needed = false, have = false;
+    for (const auto& t : todo) needed = needed || t.first == p;
     for (const auto& [k, s] : cache_) have = have || k == settle_key(packings[p]);
     for (std::size_t q : missing) have = have || settle_key(packings[q]) == settle_key(packings[p]);
-    if (!have) missing.push_back(p);
+    if (needed && !have) missing.push_back(p);
   }
   std::vector<Sample> fresh(missing.size());
   pool(threads_, missing.size(), [&](std::size_t k) {
@@ -314,25 +325,48 @@ std::vector<std::vector<Curve>> ParallelSimulator::shear(const std::vector<Shear
     fresh[k] = prepare_sample(u, stop_);
   });
   for (std::size_t k = 0; k < missing.size(); ++k) cache_.emplace_back(settle_key(packings[missing[k]]), std::move(fresh[k]));
-  std::vector<Sample> samples;
-  for (const auto& c : packings) samples.push_back(sample(c));
-  std::vector<std::vector<Curve>> out(packings.size(), std::vector<Curve>(loads.size()));
-  pool(threads_, packings.size() * loads.size(), [&](std::size_t job) {
-    const std::size_t p = job / loads.size(), l = job % loads.size();
-    ShearTestState st = start_shear_test(samples[p], packings[p], loads[l]);
-    ShearHooks hooks;
-    hooks.stop = stop_;
-    continue_shear_test(st, packings[p], hooks);
-    std::vector<double> x, f, dz;
-    for (const auto& q : st.result.records) {
-      x.push_back(q.shear_displacement_m);
-      f.push_back(q.shear_force_N);
-      dz.push_back(q.dilation_m);
-    }
-    RecordedCurve rec = record_through_load_train(packings[p].extensions, loads[l], x, f, dz);
-    out[p][l] = {std::move(rec.displacement_m), std::move(rec.shear_force_N), std::move(rec.dilation_m)};
-  });
-  tests_ += packings.size() * loads.size();
+  std::vector<Sample> samples(packings.size());
+  for (std::size_t p = 0; p < packings.size(); ++p)
+    for (const auto& t : todo)
+      if (t.first == p) {
+        samples[p] = sample(packings[p]);
+        break;
+      }
+  std::mutex keeping;
+  std::atomic<std::size_t> done{0};
+  try {
+    pool(threads_, todo.size(), [&](std::size_t job) {
+      const auto [p, l] = todo[job];
+      ShearTestState st = start_shear_test(samples[p], packings[p], loads[l]);
+      ShearHooks hooks;
+      hooks.stop = stop_;
+      try {
+        continue_shear_test(st, packings[p], hooks);
+      } catch (const SimulationError& e) {  // say which test of the batch it was
+        const auto& c = packings[p];
+        throw SimulationError("shear test of packing " + std::to_string(c.seed) + " at " + num(loads[l]) + " N (G " +
+                              num(c.soil.shear_modulus()) + " Pa, R_B " + num(c.bond.radius) + " m, friction " +
+                              num(c.friction_particle) + "): " + e.what());
+      }
+      std::vector<double> x, f, dz;
+      for (const auto& q : st.result.records) {
+        x.push_back(q.shear_displacement_m);
+        f.push_back(q.shear_force_N);
+        dz.push_back(q.dilation_m);
+      }
+      RecordedCurve rec = record_through_load_train(packings[p].extensions, loads[l], x, f, dz);
+      out[p][l] = {std::move(rec.displacement_m), std::move(rec.shear_force_N), std::move(rec.dilation_m)};
+      ++done;
+      if (store_.keep) {
+        const std::lock_guard<std::mutex> lock(keeping);
+        store_.keep(packings[p], loads[l], out[p][l]);
+      }
+    });
+  } catch (...) {
+    tests_ += done;
+    throw;
+  }
+  tests_ += done;
   return out;
 }
 

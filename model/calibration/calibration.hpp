@@ -20,6 +20,7 @@
 // reported 95 % interval.
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -76,19 +77,29 @@ class Simulator {
 // probes that change only the bonds do not settle again. Results do not depend on `threads`.
 class ParallelSimulator : public Simulator {
  public:
+  // A store of finished tests (the commands' probe journal): `recall` fills the curve of a test it
+  // has and says so; `keep` is called (one at a time) as each test finishes, so that a stop or a
+  // failing test loses only the tests still running.
+  struct Store {
+    std::function<bool(const ShearBoxConfig&, double load, Curve&)> recall;
+    std::function<void(const ShearBoxConfig&, double load, const Curve&)> keep;
+  };
   // stop: when it becomes true, running tests throw Interrupted (nullptr: never).
   explicit ParallelSimulator(int threads, const std::atomic<bool>* stop = nullptr) : threads_(threads), stop_(stop) {}
+  void set_store(Store s) { store_ = std::move(s); }
   Sample sample(const ShearBoxConfig& c) override;
   std::vector<std::vector<Curve>> shear(const std::vector<ShearBoxConfig>& packings,
                                         const std::vector<double>& loads) override;
   std::size_t tests_run() const { return tests_; }
+  std::size_t tests_recalled() const { return recalled_; }
 
  private:
   const Sample& settled(const ShearBoxConfig& c);
   int threads_;
   const std::atomic<bool>* stop_;
+  Store store_;
   std::vector<std::pair<std::string, Sample>> cache_;
-  std::size_t tests_ = 0;
+  std::size_t tests_ = 0, recalled_ = 0;
 };
 
 struct Options {

@@ -107,6 +107,9 @@ void validate(const ShearBoxConfig& c) {
   if (!(c.friction_particle >= 0.0))
     throw std::invalid_argument(bad("contact.friction_particle", c.friction_particle, "must be >= 0"));
   if (!(c.friction_wall >= 0.0)) throw std::invalid_argument(bad("contact.friction_wall", c.friction_wall, "must be >= 0"));
+  if (!(c.max_overlap_fraction > 0.0 && c.max_overlap_fraction <= 2.0))
+    throw std::invalid_argument(bad("protocol.max_overlap_fraction", c.max_overlap_fraction,
+                                    "must be in (0, 2] (x the smaller radius; 2 = one sphere inside the other)"));
   if (!(c.settle_shear_modulus >= 0.0))
     throw std::invalid_argument(bad("protocol.settle_shear_modulus", c.settle_shear_modulus, "must be >= 0 [Pa] (0 = the material's)"));
   const auto& e = c.extensions;
@@ -219,6 +222,7 @@ Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop) {
   s.settings.gravity = Vec3(0, 0, -9.81);
   s.settings.skin = 0.25 * c.radius_min;
   s.settings.rolling_friction = c.extensions.rolling_resistance;
+  s.settings.max_overlap_fraction = c.max_overlap_fraction;
   s.initialise();
 
   // Settle under gravity until the largest speed is below settle_speed (checked every 100 steps,

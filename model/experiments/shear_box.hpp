@@ -52,6 +52,8 @@ struct ShearBoxConfig {
   // probes at the base G, so that probes of another G shear the same packing (common random numbers);
   // the test itself always runs with the material's G (start_shear_test).
   double settle_shear_modulus = 0.0;  // [Pa]
+  // Guard: a test stops when an overlap exceeds this fraction of the smaller radius (System::Settings).
+  double max_overlap_fraction = 2.0;
   double disk_mass = 0.1;           // [kg] of the loading disk (its weight is not added to the load)
   double load_ramp_time = 0.05, load_hold_time = 0.15;  // [s]
   double shear_speed = 0.83e-3;     // [m/s] (10 x the lab rate)

@@ -349,18 +349,26 @@ void System::check_guards() {
     if (overlap > limit) {
       std::ostringstream o;
       o << "contact of particles " << i << " and " << j << " overlaps " << overlap << " m, above "
-        << settings.max_overlap_fraction << " x the smaller radius (" << limit << " m)";
+        << settings.max_overlap_fraction << " x the smaller radius (" << limit << " m); radii " << p.radius[i]
+        << " and " << p.radius[j] << " m at (" << p.x[i].transpose() << ") and (" << p.x[j].transpose() << ") m";
+      for (std::size_t q : {i, j}) {
+        std::string touching;
+        for (std::size_t w = 0; w < walls.size(); ++w)
+          if (wall_touching_[q * walls.size() + w]) touching += (touching.empty() ? "" : ", ") + walls[w].name;
+        o << "; particle " << q << " touches " << (touching.empty() ? "no wall" : "walls " + touching);
+      }
       fail(o.str());
     }
   }
+  const double wall_limit = std::min(1.0, settings.max_overlap_fraction);  // a centre through a wall
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::size_t w = 0; w < walls.size(); ++w) {
       WallTouch t;
       if (wall_touching_[i * walls.size() + w] && touch(walls[w], p.x[i], p.radius[i], t) &&
-          t.overlap > settings.max_overlap_fraction * p.radius[i]) {
+          t.overlap > wall_limit * p.radius[i]) {
         std::ostringstream o;
         o << "particle " << i << " overlaps wall '" << walls[w].name << "' by " << t.overlap << " m, above "
-          << settings.max_overlap_fraction << " x its radius";
+          << wall_limit << " x its radius";
         fail(o.str());
       }
     }

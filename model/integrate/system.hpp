@@ -36,11 +36,14 @@ struct Settings {
   // seen by two primitives (a seam or shared edge); only the deeper is kept. 0 disables the merge.
   double wall_merge_angle_deg = 30.0;
   // Guards, checked every guard_interval steps (0 = never): non-finite positions, velocities, spins or
-  // loads, and overlaps above max_overlap_fraction of the smaller radius, stop the run. The default 1.0
-  // stops only where the contact law has lost all meaning (a centre reaching the other surface): the
-  // paper's soft spheres (G = 2.88 MPa) do reach overlaps of half their radius under load (README).
+  // loads, and overlaps above max_overlap_fraction of the smaller radius, stop the run. The default 2.0
+  // stops only where one sphere has passed into the other (a particle tunnelling, a numerical failure);
+  // Hertz's law has left its small-strain range long before, which the runs report (max_overlap_ratio):
+  // the paper's soft spheres (G = 2.88 MPa) reach overlaps of 0.8-1.0 of the smaller radius at 600 N,
+  // at contact forces of only ~20 N (README, Overlaps). Sphere-wall overlaps stop at min(1, this) x the
+  // radius: a centre through a wall.
   std::uint64_t guard_interval = 100;
-  double max_overlap_fraction = 1.0;
+  double max_overlap_fraction = 2.0;
   // Energy audit: the run stops when the energy (kinetic + gravity and constant-load potential +
   // Hertz normal and bond strain energy) exceeds its value at the first check plus the work the walls
   // and prescribed particles did on the free particles by more than this fraction of the energy scale (largest kinetic + elastic

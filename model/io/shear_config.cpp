@@ -62,6 +62,7 @@ settle_time_max = 1.5     # [s] cap of gravity-only settling
 settle_damping = 20.0     # [1/s] explicit damped phase after the cap if not settled (0 = none); reported
 settle_damping_time_max = 1.5  # [s]
 settle_shear_modulus = 0.0     # [Pa] G while filling and settling (0 = material.shear_modulus; calibrate uses the base G)
+max_overlap_fraction = 2.0     # guard: stop a test when an overlap exceeds this x the smaller radius, (0, 2]
 disk_mass = 0.1           # [kg] loading disk (its weight is not added to the load)
 load_ramp_time = 0.05     # [s]
 load_hold_time = 0.15     # [s]
@@ -156,6 +157,7 @@ SeriesConfig read_series(const toml::table& root) {
   b.bond.shear_strength = get_number(bo, "bonds", "shear_strength", b.bond.shear_strength);
   const auto& pr = section(root, "protocol",
                            {"dt", "settle_speed", "settle_time_max", "settle_damping", "settle_damping_time_max", "settle_shear_modulus",
+                            "max_overlap_fraction",
                             "disk_mass", "load_ramp_time", "load_hold_time", "shear_speed", "shear_distance",
                             "record_interval", "disk_moves_with_ring"},
                            empty);
@@ -165,6 +167,7 @@ SeriesConfig read_series(const toml::table& root) {
   b.settle_damping = get_number(pr, "protocol", "settle_damping", b.settle_damping);
   b.settle_damping_time_max = get_number(pr, "protocol", "settle_damping_time_max", b.settle_damping_time_max);
   b.settle_shear_modulus = get_number(pr, "protocol", "settle_shear_modulus", b.settle_shear_modulus);
+  b.max_overlap_fraction = get_number(pr, "protocol", "max_overlap_fraction", b.max_overlap_fraction);
   b.disk_mass = get_number(pr, "protocol", "disk_mass", b.disk_mass);
   b.load_ramp_time = get_number(pr, "protocol", "load_ramp_time", b.load_ramp_time);
   b.load_hold_time = get_number(pr, "protocol", "load_hold_time", b.load_hold_time);
@@ -248,6 +251,7 @@ std::string to_toml(const SeriesConfig& c) {
     << "\nsettle_speed = " << num(b.settle_speed) << "\nsettle_time_max = " << num(b.settle_time_max)
     << "\nsettle_damping = " << num(b.settle_damping) << "\nsettle_damping_time_max = " << num(b.settle_damping_time_max)
     << "\nsettle_shear_modulus = " << num(b.settle_shear_modulus)
+    << "\nmax_overlap_fraction = " << num(b.max_overlap_fraction)
     << "\ndisk_mass = " << num(b.disk_mass) << "\nload_ramp_time = " << num(b.load_ramp_time)
     << "\nload_hold_time = " << num(b.load_hold_time) << "\nshear_speed = " << num(b.shear_speed)
     << "\nshear_distance = " << num(b.shear_distance) << "\nrecord_interval = " << num(b.record_interval)
