@@ -48,7 +48,8 @@ add_rejection_tests(check check_rejects
     "wrong_type|protocol.dt=\"fast\"|protocol.dt"
     "dt_too_large|protocol.dt=1e-4|Rayleigh"
     "bad_stage|bonds.stage=before|after_settling"
-    "negative_load|series.normal_loads=[-200]|series.normal_loads")
+    "negative_load|series.normal_loads=[-200]|series.normal_loads"
+    "overlap_guard|protocol.max_overlap_fraction=3|protocol.max_overlap_fraction")
 add_test(NAME cli.unknown_option COMMAND shearbox verify --no-such-option)
 set_tests_properties(cli.unknown_option PROPERTIES WILL_FAIL TRUE)
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
