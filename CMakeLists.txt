@@ -23,6 +23,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Catch2 2 REQUIRED)
+find_package(ZLIB REQUIRED)  # CRC-32 of checkpoints and saved samples
 
 enable_testing()
 

@@ -1,4 +1,4 @@
-add_executable(shearbox shearbox.cpp commands/verify.cpp commands/impact.cpp commands/series.cpp commands/calibrate.cpp commands/synth.cpp
+add_executable(shearbox shearbox.cpp commands/run_folder.cpp commands/verify.cpp commands/impact.cpp commands/series.cpp commands/calibrate.cpp commands/synth.cpp
                commands/diagnose.cpp)
 target_include_directories(shearbox PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shearbox PRIVATE dem_verification dem_io CLI11::CLI11)
@@ -68,3 +68,66 @@ foreach(bad "missing_value|:3: 1 value\\(s\\), the header has 2 columns" "one_lo
   set_tests_properties(cli.calibrate_rejects_${name} PROPERTIES LABELS validation
                        PASS_REGULAR_EXPRESSION "${name}.csv${pattern}")
 endforeach()
+
+# Reliability (docs/reliability.md): every failure found by a hostile user's session exits with the
+# documented status and a message naming the key, option or file, before any work.
+# add_exit_tests(PREFIX "name|code|pattern|arg1|arg2..." ...): `shearbox arg1 arg2 ...` must exit with
+# `code` and print `pattern`. @D@ stands for the data folder, @F@ for the test fixtures.
+function(add_exit_tests prefix)
+  foreach(case IN LISTS ARGN)
+    string(REPLACE "@D@" "${PROJECT_SOURCE_DIR}/data" case "${case}")
+    string(REPLACE "@F@" "${CMAKE_CURRENT_SOURCE_DIR}/tests/fixtures" case "${case}")
+    string(REPLACE "|" ";" parts "${case}")
+    list(POP_FRONT parts name code pattern)
+    string(REPLACE ";" "|" args "${parts}")
+    add_test(NAME cli.${prefix}_${name}
+      COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> "-DARGS=${args}" -DCODE=${code} "-DPATTERN=${pattern}"
+              -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/exit_tests/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/expect_exit.cmake)
+    set_tests_properties(cli.${prefix}_${name} PROPERTIES LABELS "verification;reliability")
+  endforeach()
+endfunction()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/exit_tests/a_file "not a folder\n")
+add_exit_tests(refuses
+    "out_is_a_file|2|is a file, not a folder|series|--config|@D@/golden/small.toml|--out|${CMAKE_CURRENT_BINARY_DIR}/exit_tests/a_file"
+    "out_not_creatable|2|cannot create the folder|series|--config|@D@/golden/small.toml|--out|/proc/shearbox-test/run"
+    "config_is_a_directory|2|is a directory, not a TOML file|series|--config|@D@|--out|unused"
+    "seeds_zero|2|--seeds: Value 0 not in range|series|--seeds|0|--out|unused"
+    "synth_load_beyond_rig|2|more than the disk can apply|synth|--loads|1e9|--out|s.csv"
+    "calibrate_out_is_a_file|2|is a file, not a folder|calibrate|--measured|@D@/golden/small_peaks.csv|--config|@D@/golden/small.toml|--out|${CMAKE_CURRENT_BINARY_DIR}/exit_tests/a_file"
+    "calibrate_mistyped_command_json|2|\"packings\" is \"two\"|calibrate|--resume|@F@/calibrate_bad_command"
+    "calibrate_fit_load_not_in_file|2|--fit-load 75.0 is not a load of|calibrate|--measured|@D@/golden/small_peaks.csv|--config|@D@/golden/small.toml|--fit|one_load|--fit-load|75"
+    "calibrate_curves_in_mm|2|is the file in millimetres?|calibrate|--measured|@F@/curves_in_mm.csv|--config|@D@/golden/small.toml"
+    "calibrate_load_beyond_rig|2|load_beyond_rig.csv: normal_load_N: 5e+06 N is more than the disk can apply|calibrate|--measured|@F@/load_beyond_rig.csv|--config|@D@/golden/small.toml"
+    "diagnose_json_is_a_folder|2|give the name of the JSON file|diagnose|--measured|${PROJECT_SOURCE_DIR}/verification/corpus/measured/ok_curves.csv|--json|${CMAKE_CURRENT_BINARY_DIR}"
+    "diagnose_curves_in_mm|2|is the file in millimetres?|diagnose|--measured|@F@/curves_in_mm.csv|--config|@D@/golden/small.toml|--json|d.json"
+    "size_guard|2|the guard refuses more than|check|@F@/huge_rig.toml"
+    "size_guard_forced|0|expected particles|check|@F@/huge_rig.toml|--force"
+    "impact_overlapping_spheres|2|the bodies must start apart|impact|--set|impact.body1.position=[0.0,0.0,0.005]"
+    "impact_overlapping_wall|2|impact.body1.position[2]|impact|--set|impact.target=wall|--set|impact.body1.position=[0.0,0.0,0.005]")
+# Every key is checked for finiteness and range as it is read (the parameter table), before any work.
+add_rejection_tests(check check_rejects
+    "ramp_negative|protocol.load_ramp_time=-1|protocol.load_ramp_time"
+    "hold_nan|protocol.load_hold_time=nan|protocol.load_hold_time"
+    "settle_time_inf|protocol.settle_time_max=inf|protocol.settle_time_max"
+    "settle_speed_zero|protocol.settle_speed=0|protocol.settle_speed"
+    "settle_damping_negative|protocol.settle_damping=-1|protocol.settle_damping"
+    "settle_damping_time_inf|protocol.settle_damping_time_max=inf|protocol.settle_damping_time_max"
+    "box_radius_inf|geometry.box_radius=inf|geometry.box_radius"
+    "box_radius_huge|geometry.box_radius=1e6|geometry.box_radius = 1e+06 is not allowed"
+    "density_inf|material.density=inf|material.density"
+    "friction_inf|contact.friction_particle=inf|contact.friction_particle"
+    "friction_wall_inf|contact.friction_wall=inf|contact.friction_wall"
+    "bond_radius_inf|bonds.radius=inf|bonds.radius"
+    "bond_strength_inf|bonds.shear_strength=inf|bonds.shear_strength"
+    "disk_mass_inf|protocol.disk_mass=inf|protocol.disk_mass"
+    "shear_speed_inf|protocol.shear_speed=inf|protocol.shear_speed"
+    "record_interval_inf|protocol.record_interval=inf|protocol.record_interval"
+    "peak_window_beyond_records|series.peak_window=1000|series.peak_window = 1000 is not allowed: the shear makes only"
+    "poisson_minus_one|material.poisson_ratio=-1|material.poisson_ratio"
+    "bonds_enabled_two|bonds.enabled=2|bonds.enabled = 2 is not allowed: expected true or false"
+    "duplicate_loads|series.normal_loads=[200,400,400]|appears twice")
+# The configuration reference in docs/ is the one `shearbox config --reference` generates.
+add_test(NAME cli.configuration_reference_up_to_date
+  COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -DDOC=${PROJECT_SOURCE_DIR}/docs/configuration.md
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/reference_up_to_date.cmake)
+set_tests_properties(cli.configuration_reference_up_to_date PROPERTIES LABELS verification)

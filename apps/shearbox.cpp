@@ -1,5 +1,7 @@
 // shearbox: the command-line tool over the model library. Thin: parsing and printing only.
 // Plain `shearbox` runs the paper's direct shear series into a new folder under runs/.
+#include <csignal>
+#include <exception>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -9,6 +11,12 @@
 int main(int argc, char** argv) {
   CLI::App app{"shearbox: bonded-sphere DEM of the soil direct shear test (Kotrocz & Kerenyi 2016)"};
   app.require_subcommand(0, 1);
+  app.footer("Exit status: 0 done; 1 the computation or a write failed (a guard stopped a test, a disk was full: the\n"
+             "message says which; results already written are kept); 2 refused before any work (a bad option, key,\n"
+             "value or file, an output folder in use or not empty, a run beyond the size guard); 130 interrupted\n"
+             "(SIGINT/SIGTERM: checkpoints written, continue with --resume). See docs/user-guide.md.");
+  // A file-size limit (ulimit -f) then fails the write with a message instead of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   bool as_default = false;
   std::vector<shearbox::Runner> runners = {shearbox::add_series(app, &as_default), shearbox::add_verify(app),
                                            shearbox::add_impact(app), shearbox::add_config(app),
@@ -20,7 +28,12 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   as_default = app.get_subcommands().empty();
-  for (const auto& r : runners)
-    if (int code = r(); code >= 0) return code;
+  try {
+    for (const auto& r : runners)
+      if (int code = r(); code >= 0) return code;
+  } catch (const std::exception& e) {  // the last net: every command catches what it expects itself
+    std::cerr << "shearbox: " << e.what() << "\n";
+    return 1;
+  }
   return 0;
 }

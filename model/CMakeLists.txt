@@ -21,10 +21,11 @@ target_link_libraries(dem_model PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX GSL::gsl
 add_library(dem_io
   io/toml_config.cpp
   io/impact_config.cpp
+  io/parameters.cpp
   io/shear_config.cpp
   io/vtk.cpp
   io/state_codec.cpp
   io/measured_data.cpp
 )
 target_include_directories(dem_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dem_io PUBLIC dem_model tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_link_libraries(dem_io PUBLIC dem_model tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)

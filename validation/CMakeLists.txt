@@ -4,6 +4,7 @@ add_executable(validation_tests
   test_mohr_coulomb_table2.cpp
   test_shear_physics.cpp
   test_regression.cpp
+  test_checkpoint_integrity.cpp
   test_calibration.cpp
   test_calibration_synthetic.cpp
   test_diagnosis_twin.cpp
@@ -30,6 +31,8 @@ if(SHEARBOX_BLOCKED_GATES)
                        LABELS "validation;twin" TIMEOUT 3000)
 endif()
 catch_discover_tests(validation_tests TEST_SPEC "[regression]" PROPERTIES LABELS regression)
+# Corrupt checkpoints and samples (docs/reliability.md): seconds, so also under the sanitizers.
+catch_discover_tests(validation_tests TEST_SPEC "[integrity]" PROPERTIES LABELS "regression;reliability")
 
 # Reliability (issue 8): SIGKILL at a random moment (the seed is logged), SIGINT, then --resume:
 # outputs bit-identical to an uninterrupted run, finished tests never recomputed.
@@ -43,3 +46,11 @@ add_test(NAME "calibrate: killed and resumed gives the same calibration"
                  ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/kill_and_resume_calibrate)
 set_tests_properties("calibrate: killed and resumed gives the same calibration" PROPERTIES
                      LABELS "validation;reliability" TIMEOUT 900)
+
+# Reliability, output folders: locks, refusal of non-empty folders, --overwrite through a staging
+# folder (old results whole after a failed run), --sample settings, corrupt checkpoints.
+add_test(NAME "series: output folders, saved samples and checkpoints are guarded"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_folder_guards.sh $<TARGET_FILE:shearbox>
+                 ${PROJECT_SOURCE_DIR}/data/golden/small.toml ${CMAKE_CURRENT_BINARY_DIR}/run_folder_guards)
+set_tests_properties("series: output folders, saved samples and checkpoints are guarded" PROPERTIES
+                     LABELS "validation;reliability" TIMEOUT 600)

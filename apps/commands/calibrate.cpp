@@ -1,5 +1,6 @@
 // `shearbox calibrate`: the paper's five-step calibration (model/calibration) on measured direct
 // shear data, with the report in the layout of the paper's Tables 1-3 and leave-one-load-out errors.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -17,6 +18,7 @@
 #include "calibration/calibration.hpp"
 #include "commands/commands.hpp"
 #include "commands/journal.hpp"
+#include "commands/run_folder.hpp"
 #include "io/measured_data.hpp"
 #include "io/shear_config.hpp"
 #include "io/toml_config.hpp"
@@ -32,7 +34,7 @@ struct CalibrateOptions {
   std::vector<std::string> sets;
   double fit_load = 0.0;
   int packings = 2;
-  bool fit_friction = false, leave_one_out = true;
+  bool fit_friction = false, leave_one_out = true, overwrite = false, force = false;
 };
 
 // SIGINT / SIGTERM: running tests stop at a consistent point; the journal keeps the finished ones.
@@ -60,41 +62,74 @@ json options_json(const CalibrateOptions& o) {
           {"fit_friction", o.fit_friction}, {"leave_one_out", o.leave_one_out}, {"bond_strength", o.bond_strength}};
 }
 
+// The command as it was first given, from DIR/command.json; every key is checked for its type.
+void read_command(const fs::path& dir, CalibrateOptions& o) {
+  const fs::path file = dir / "command.json";
+  std::ifstream in(file);
+  if (!in) throw dem::io::ConfigError("--resume " + dir.string() + ": no command.json there (was it a --out of calibrate?)");
+  const json j = json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) throw dem::io::ConfigError(file.string() + " is not a JSON object");
+  auto take = [&](const char* key, auto& field) {
+    if (!j.contains(key)) return;
+    try {
+      field = j.at(key).get<std::decay_t<decltype(field)>>();
+    } catch (const json::exception&) {
+      throw dem::io::ConfigError(file.string() + ": \"" + key + "\" is " + j.at(key).dump() + ", not of the type " +
+                                 "calibrate wrote there (compare with a fresh --out)");
+    }
+  };
+  take("measured", o.measured);
+  take("config", o.config);
+  take("set", o.sets);
+  take("fit", o.fit);
+  take("fit_load", o.fit_load);
+  take("packings", o.packings);
+  take("fit_friction", o.fit_friction);
+  take("bond_strength", o.bond_strength);
+  take("leave_one_out", o.leave_one_out);
+}
+
 int run_calibrate(CalibrateOptions o) {
-  if (!o.resume.empty()) {  // the command as it was first given, from DIR/command.json
-    std::ifstream in(fs::path(o.resume) / "command.json");
-    if (!in) {
-      std::cerr << "shearbox calibrate: --resume " << o.resume << ": no command.json there (was it a --out of calibrate?)\n";
-      return 2;
-    }
-    const json j = json::parse(in, nullptr, false);
-    if (j.is_discarded()) {
-      std::cerr << "shearbox calibrate: --resume " << o.resume << ": command.json is not valid JSON\n";
-      return 2;
-    }
-    o.measured = j.value("measured", "");
-    o.config = j.value("config", "");
-    o.sets = j.value("set", std::vector<std::string>{});
-    o.fit = j.value("fit", "least_squares");
-    o.fit_load = j.value("fit_load", 0.0);
-    o.packings = j.value("packings", 2);
-    o.fit_friction = j.value("fit_friction", false);
-    o.bond_strength = j.value("bond_strength", "cohesion");
-    o.leave_one_out = j.value("leave_one_out", true);
-    o.out = o.resume;
-  }
   dem::io::SeriesConfig cfg;
   dem::calibration::Measured m;
   dem::calibration::Options opt;
+  std::unique_ptr<RunFolder> folder;
   try {
+    if (!o.resume.empty()) {
+      read_command(o.resume, o);
+      o.out = o.resume;
+    }
     cfg = dem::io::load_series(o.config, o.sets);
-    m = to_measured(dem::io::read_measured(o.measured));
+    const auto data = dem::io::read_measured(o.measured);
+    check_measured(data, cfg, o.measured);
+    m = to_measured(data);
     if (o.packings < 1 || o.packings > 20)
       throw dem::io::ConfigError("--packings " + std::to_string(o.packings) + " is not allowed: 1 ... 20");
     if (o.fit != "least_squares" && o.fit != "one_load")
       throw dem::io::ConfigError("--fit " + o.fit + " is not allowed: least_squares or one_load");
     if (o.bond_strength != "cohesion" && o.bond_strength != "configured")
       throw dem::io::ConfigError("--bond-strength " + o.bond_strength + " is not allowed: cohesion or configured");
+    if (o.fit == "one_load" && o.fit_load != 0.0 &&
+        std::find(m.normal_loads_N.begin(), m.normal_loads_N.end(), o.fit_load) == m.normal_loads_N.end())
+      throw dem::io::ConfigError("--fit-load " + dem::io::format_number(o.fit_load) + " is not a load of " + o.measured);
+    dem::io::SeriesConfig probe = cfg;  // one probe's tests: every measured load on every packing
+    probe.normal_loads = m.normal_loads_N;
+    probe.seeds = o.packings;
+    dem::io::check_run_size(probe, o.force);
+    if (!o.out.empty()) {
+      // The same command again on its own folder continues it (the probe journal), as --resume does.
+      CalibrateOptions before = o;
+      const bool own = fs::exists(fs::path(o.out) / "command.json") && [&] {
+        try {
+          read_command(o.out, before);
+        } catch (const dem::io::ConfigError&) {
+          return false;
+        }
+        return options_json(before) == options_json(o);
+      }();
+      folder = std::make_unique<RunFolder>(o.out, own ? RunFolder::Mode::resume : RunFolder::Mode::fresh, o.overwrite,
+                                           o.resume.empty() ? "--out" : "--resume");
+    }
   } catch (const std::exception& e) {
     std::cerr << "shearbox calibrate: " << e.what() << "\n";
     return 2;
@@ -112,10 +147,10 @@ int run_calibrate(CalibrateOptions o) {
   std::signal(SIGTERM, calibrate_request_stop);
   dem::calibration::ParallelSimulator dem_sim(cfg.threads, &calibrate_stop);
   std::unique_ptr<ProbeJournal> journal;
-  if (!o.out.empty()) {
-    fs::create_directories(o.out);
-    dem::io::write_atomic((fs::path(o.out) / "command.json").string(), options_json(o).dump(2) + "\n");
-    journal = std::make_unique<ProbeJournal>(dem_sim, fs::path(o.out) / "probes", cfg);
+  const fs::path out = folder ? folder->path() : fs::path();
+  if (folder) {
+    dem::io::write_atomic((out / "command.json").string(), options_json(o).dump(2) + "\n");
+    journal = std::make_unique<ProbeJournal>(dem_sim, out / "probes", cfg);
   }
   dem::calibration::Simulator& sim = dem_sim;
   const auto& loads = m.normal_loads_N;
@@ -150,7 +185,8 @@ int run_calibrate(CalibrateOptions o) {
       }
   } catch (const dem::Interrupted&) {
     std::cerr << "shearbox calibrate: interrupted; the finished tests are kept"
-              << (o.out.empty() ? " only with --out" : " in " + o.out + "/probes. Continue with\n  shearbox calibrate --resume " + o.out)
+              << (!folder ? std::string(" only with --out")
+                          : " in " + (out / "probes").string() + ". Continue with\n  shearbox calibrate --resume " + out.string())
               << "\n";
     return 130;
   } catch (const std::exception& e) {
@@ -195,12 +231,11 @@ int run_calibrate(CalibrateOptions o) {
   std::printf("%zu shear tests run, %zu taken from the probe journal\n", dem_sim.tests_run(),
               journal ? journal->reused() : std::size_t{0});
 
-  if (!o.out.empty()) {
-    fs::create_directories(o.out);
+  if (folder) {
     dem::io::SeriesConfig cal = cfg;
     cal.box = r.calibrated;
     cal.box.seed = cfg.box.seed;
-    dem::io::write_atomic((fs::path(o.out) / "calibrated.toml").string(), dem::io::to_toml(cal));
+    const std::string calibrated_toml = dem::io::to_toml(cal);
     json jl = json::array();
     for (std::size_t l = 0; l < loads.size(); ++l) {
       std::vector<double> per;
@@ -236,7 +271,14 @@ int run_calibrate(CalibrateOptions o) {
           {"leave_one_out_method", loo_how},
           {"steps", r.log},
           {"shear_tests_run", dem_sim.tests_run()}}}};
-    dem::io::write_atomic((fs::path(o.out) / "summary.json").string(), summary.dump(2) + "\n");
+    try {
+      dem::io::write_all_atomic({{(out / "calibrated.toml").string(), calibrated_toml},
+                                 {(out / "summary.json").string(), summary.dump(2) + "\n"}});
+      folder->commit();
+    } catch (const std::exception& e) {
+      std::cerr << "shearbox calibrate: " << e.what() << "\n";
+      return 1;
+    }
     std::printf("wrote %s/calibrated.toml and summary.json\n", o.out.c_str());
   }
   return 0;
@@ -261,6 +303,9 @@ Runner add_calibrate(CLI::App& app) {
                   "Step 2: cohesion (the paper: tau_c = measured cohesion, sigma_c = 2 tau_c; default) or configured");
   sub->add_flag("--fit-friction", o->fit_friction, "Step 6: also fit the ball-ball friction to the envelope's slope");
   sub->add_flag("!--no-leave-one-out", o->leave_one_out, "Skip the leave-one-load-out predictions");
+  sub->add_flag("--overwrite", o->overwrite,
+                "Replace a non-empty --out folder of another calibration (the old one stays until this one has finished)");
+  sub->add_flag("--force", o->force, "Run even when the memory or run-time estimate is beyond the guard's limit");
   return [sub, o, measured] {
     if (!sub->parsed()) return -1;
     if (o->resume.empty() && measured->count() == 0) {

@@ -2,6 +2,7 @@
 // effect explains it (model/diagnosis), and the gain on held-out data or leave-one-load-out.
 // Every shear test is kept in a probe journal (WORK/probes, as calibrate's), so a rerun of the same
 // command after an interruption reuses the finished tests.
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -15,6 +16,7 @@
 
 #include "commands/commands.hpp"
 #include "commands/journal.hpp"
+#include "commands/run_folder.hpp"
 #include "io/toml_config.hpp"
 #include "diagnosis/diagnosis.hpp"
 
@@ -28,6 +30,7 @@ struct DiagnoseOptions {
   std::string measured, check, config, json_out, work;
   std::vector<std::string> sets;
   int packings = 4;
+  bool force = false;
 };
 
 std::atomic<bool> diagnose_stop{false};
@@ -42,13 +45,30 @@ int run_diagnose(const DiagnoseOptions& o) {
   dem::io::SeriesConfig cfg;
   dem::calibration::Measured train, check;
   try {
+    if (fs::is_directory(o.json_out))
+      throw dem::io::ConfigError("--json " + o.json_out + " is a folder; give the name of the JSON file to write");
+    if (const fs::path parent = fs::absolute(o.json_out).parent_path(); !fs::is_directory(parent))
+      throw dem::io::ConfigError("--json " + o.json_out + ": the folder " + parent.string() + " does not exist");
     cfg = dem::io::load_series(o.config, o.sets);
-    train = to_measured(dem::io::read_measured(o.measured));
-    if (!o.check.empty()) check = to_measured(dem::io::read_measured(o.check));
+    const auto train_data = dem::io::read_measured(o.measured);
+    check_measured(train_data, cfg, o.measured);
+    train = to_measured(train_data);
+    if (!o.check.empty()) {
+      const auto check_data = dem::io::read_measured(o.check);
+      check_measured(check_data, cfg, o.check);
+      check = to_measured(check_data);
+    }
     if (o.packings < 2 || o.packings > 20)
       throw dem::io::ConfigError("--packings " + std::to_string(o.packings) + " is not allowed: 2 ... 20");
     if (!check.normal_loads_N.empty() && check.curves.empty())
       throw dem::io::ConfigError("--check " + o.check + ": held-out data must be curves, not peaks");
+    dem::io::SeriesConfig probe = cfg;  // one probe's tests: every training and held-out load on every packing
+    probe.normal_loads = train.normal_loads_N;
+    for (double l : check.normal_loads_N)
+      if (std::find(probe.normal_loads.begin(), probe.normal_loads.end(), l) == probe.normal_loads.end())
+        probe.normal_loads.push_back(l);
+    probe.seeds = o.packings;
+    dem::io::check_run_size(probe, o.force);
   } catch (const std::exception& e) {
     std::cerr << "shearbox diagnose: " << e.what() << "\n";
     return 2;
@@ -57,6 +77,13 @@ int run_diagnose(const DiagnoseOptions& o) {
   opt.seeds.clear();
   for (int k = 0; k < o.packings; ++k) opt.seeds.push_back(cfg.box.seed + 100 + static_cast<unsigned>(k));
   const fs::path work = o.work.empty() ? fs::path(o.json_out + ".d") : fs::path(o.work);
+  std::unique_ptr<RunFolder> folder;
+  try {
+    folder = std::make_unique<RunFolder>(work, RunFolder::Mode::cache, false, "--work");
+  } catch (const std::exception& e) {
+    std::cerr << "shearbox diagnose: " << e.what() << "\n";
+    return 2;
+  }
   diagnose_stop.store(false);
   std::signal(SIGINT, diagnose_request_stop);
   std::signal(SIGTERM, diagnose_request_stop);
@@ -130,9 +157,9 @@ int run_diagnose(const DiagnoseOptions& o) {
     pts << "\n\n";  // gnuplot data blocks, one per load
   }
   try {
-    dem::io::write_atomic(o.json_out, j.dump(2) + "\n");
-    dem::io::write_atomic(stem.string() + "_report.txt", rep.str());
-    dem::io::write_atomic(stem.string() + "_residuals.csv", pts.str());
+    dem::io::write_all_atomic({{o.json_out, j.dump(2) + "\n"},
+                               {stem.string() + "_report.txt", rep.str()},
+                               {stem.string() + "_residuals.csv", pts.str()}});
   } catch (const std::exception& e) {
     std::cerr << "shearbox diagnose: " << e.what() << "\n";
     return 1;
@@ -171,6 +198,7 @@ Runner add_diagnose(CLI::App& app) {
   sub->add_option("--json", o->json_out, "Result JSON (the report, residual CSV and plot go beside it)")->required();
   sub->add_option("--packings", o->packings, "Packings of the base model, the noise floor (seeds base+100 ...; default 4)");
   sub->add_option("--work", o->work, "Probe journal folder (default OUT.json.d); rerun the command to resume");
+  sub->add_flag("--force", o->force, "Run even when the memory or run-time estimate is beyond the guard's limit");
   return [sub, o] { return sub->parsed() ? run_diagnose(*o) : -1; };
 }
 

@@ -11,7 +11,9 @@
 
 #include "calibration/calibration.hpp"
 #include "io/measured_data.hpp"
+#include "io/parameters.hpp"
 #include "io/shear_config.hpp"
+#include "io/toml_config.hpp"
 
 namespace shearbox {
 
@@ -90,6 +92,20 @@ class ProbeJournal {
   std::filesystem::path dir_;
   dem::io::SeriesConfig base_;
 };
+
+// Checks measured data against the rig before any simulation (ConfigError naming the file): every load
+// within what the rig's disk can apply, and displacements in metres (a direct shear test moves at most
+// a few centimetres, so a curve beyond 0.1 m was written in millimetres).
+inline void check_measured(const dem::io::MeasuredData& d, const dem::io::SeriesConfig& cfg, const std::string& file) {
+  dem::io::check_loads(cfg, d.normal_loads_N, file + ": normal_load_N");
+  for (const auto& c : d.curves)
+    for (double x : c.displacement_m)
+      if (x > 0.1)
+        throw dem::io::ConfigError(file + ": the curve at " + dem::io::format_number(c.normal_load_N) +
+                                   " N reaches displacement_m = " + dem::io::format_number(x) +
+                                   "; displacements are in metres and a direct shear test moves at most a few "
+                                   "centimetres: is the file in millimetres?");
+}
 
 inline dem::calibration::Measured to_measured(const dem::io::MeasuredData& d) {
   dem::calibration::Measured m;

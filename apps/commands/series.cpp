@@ -13,6 +13,7 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -21,6 +22,8 @@
 #include "analysis/mohr_coulomb.hpp"
 #include "commands/commands.hpp"
 #include "experiments/shear_box.hpp"
+#include "commands/run_folder.hpp"
+#include "io/parameters.hpp"
 #include "io/shear_config.hpp"
 #include "io/toml_config.hpp"
 #include "io/vtk.hpp"
@@ -86,17 +89,17 @@ void plot(const fs::path& dir, const std::vector<double>& loads, const dem::anal
   }
   std::ostringstream g;
   g << "set terminal pngcairo size 900,600\nset datafile separator ','\nset key top left\nset grid\n";
-  g << "set output '" << (dir / "shear_force.png").string() << "'\nset xlabel 'shear displacement [mm]'\n"
+  g << "set output 'shear_force.png'\nset xlabel 'shear displacement [mm]'\n"
     << "set ylabel 'shear force [N]'\nset title 'Shear force against displacement (cf. the paper, Fig. 4)'\nplot ";
   for (std::size_t k = 0; k < loads.size(); ++k)
-    g << (k ? ", " : "") << "'" << (dir / load_name(loads[k]) / "timeseries.csv").string()
+    g << (k ? ", " : "") << "'" << (fs::path(load_name(loads[k])) / "timeseries.csv").string()
       << "' skip 1 using ($2*1000):3 with lines lw 2 title '" << load_name(loads[k]) << " N'";
-  g << "\nset output '" << (dir / "dilation.png").string() << "'\nset ylabel 'dilation of the disk [mm]'\n"
+  g << "\nset output 'dilation.png'\nset ylabel 'dilation of the disk [mm]'\n"
     << "set title 'Dilation (disk height change) against displacement'\nplot ";
   for (std::size_t k = 0; k < loads.size(); ++k)
-    g << (k ? ", " : "") << "'" << (dir / load_name(loads[k]) / "timeseries.csv").string()
+    g << (k ? ", " : "") << "'" << (fs::path(load_name(loads[k])) / "timeseries.csv").string()
       << "' skip 1 using ($2*1000):($5*1000) with lines lw 2 title '" << load_name(loads[k]) << " N'";
-  g << "\nset output '" << (dir / "mohr_coulomb.png").string() << "'\nset xlabel 'normal load [N]'\n"
+  g << "\nset output 'mohr_coulomb.png'\nset xlabel 'normal load [N]'\n"
     << "set ylabel 'peak shear force [N]'\nset title 'Mohr-Coulomb lines (cf. the paper, Fig. 5)'\nset xrange [0:700]\n"
     << "set yrange [0:*]\n$paper << EOD\n";
   for (std::size_t k = 0; k < 3; ++k)
@@ -106,22 +109,37 @@ void plot(const fs::path& dir, const std::vector<double>& loads, const dem::anal
     << "108.03 + 0.30683*x lw 2 dt 2 title 'paper model (OLS of Table 2)', "
     << "103.42 + 0.32878*x lw 2 dt 3 title 'measurement (OLS of Table 2)', "
     << "$paper using 1:2 with points pt 7 title 'paper model peaks', $paper using 1:3 with points pt 5 title 'measured peaks', "
-    << "'" << (dir / "peaks.csv").string() << "' skip 1 using 1:2 with points pt 9 ps 1.5 title 'our peaks'\n";
+    << "'peaks.csv' skip 1 using 1:2 with points pt 9 ps 1.5 title 'our peaks'\n";
   const fs::path script = dir / "plots.gp";
   dem::io::write_atomic(script.string(), g.str());
-  if (std::system(("gnuplot '" + script.string() + "' 2> /dev/null").c_str()) != 0)
+  if (std::system(("cd '" + dir.string() + "' && gnuplot plots.gp 2> /dev/null").c_str()) != 0)
     std::cerr << "shearbox: gnuplot failed; see " << script << "\n";
 }
 
-// The part of the resolved configuration that defines a sample (everything before [protocol]).
-std::string sample_part(const std::string& toml) { return toml.substr(0, toml.find("[protocol]")); }
+// Refuses a saved sample or checkpoint whose configuration differs from this run's in the keys that
+// matter (`stages`; all when empty), naming each key with both values.
+void require_same(const std::string& file, const std::string& made_with, const dem::io::SeriesConfig& run,
+                  const std::vector<dem::io::Stage>& stages, const std::string& why) {
+  dem::io::SeriesConfig saved;
+  try {
+    saved = dem::io::read_series(dem::io::parse_toml(made_with, true));
+  } catch (const std::exception& e) {
+    throw dem::io::ConfigError(file + ": its stored configuration is not readable by this build (" + e.what() + ")");
+  }
+  const auto diff = dem::io::differing_keys(saved, run, stages);
+  if (diff.empty()) return;
+  std::string list;
+  for (const auto& d : diff) list += "\n  " + d;
+  throw dem::io::ConfigError(file + " was made with other values of " + std::to_string(diff.size()) + " key(s) " + why +
+                             ":" + list);
+}
 
 struct SeriesOptions {
   std::string out, config, sample, resume;
   std::vector<std::string> sets;
-  int seeds = 0;
+  int seeds = 0;                   // 0: not given (series.seeds applies)
   double checkpoint_every = 60.0;  // [s] of wall time between checkpoints of each running test
-  bool quiet = false;
+  bool quiet = false, overwrite = false, force = false;
 };
 
 // SIGINT / SIGTERM ask every running test to write its checkpoint and stop (a lock-free atomic is
@@ -137,11 +155,13 @@ int run_series(const SeriesOptions& o) {
   using clock = std::chrono::steady_clock;
   const auto t_start = clock::now();
   dem::io::SeriesConfig cfg;
+  std::optional<dem::Sample> given;  // --sample
+  const char* sample_keys = "that shape the sample (docs/configuration.md, 'shapes'); make a new sample for them";
   const bool resume = !o.resume.empty();
   try {
-    if (resume && (!o.config.empty() || !o.sets.empty() || o.seeds > 0 || !o.sample.empty() || !o.out.empty()))
+    if (resume && (!o.config.empty() || !o.sets.empty() || o.seeds > 0 || !o.sample.empty() || !o.out.empty() || o.overwrite))
       throw dem::io::ConfigError("--resume " + o.resume + " continues that run with its own config.toml; it cannot go "
-                                 "with --config, --set, --seeds, --sample or --out");
+                                 "with --config, --set, --seeds, --sample, --out or --overwrite");
     if (resume && !fs::exists(fs::path(o.resume) / "config.toml"))
       throw dem::io::ConfigError("--resume " + o.resume + ": no config.toml there; is it a run folder of shearbox series?");
     if (!(o.checkpoint_every > 0.0))
@@ -152,18 +172,48 @@ int run_series(const SeriesOptions& o) {
       if (o.seeds > 100) throw dem::io::ConfigError("--seeds " + std::to_string(o.seeds) + " is not allowed: 1 ... 100");
       cfg.seeds = o.seeds;
     }
+    if (!o.sample.empty() && cfg.seeds != 1)
+      throw dem::io::ConfigError("--sample reuses one packing; it cannot go with " + std::to_string(cfg.seeds) + " seeds");
+    if (!o.sample.empty() && !fs::is_regular_file(o.sample))
+      throw dem::io::ConfigError("--sample " + o.sample + ": no such file");
+    dem::io::check_run_size(cfg, o.force);
+    if (resume)  // every checkpoint of the run is read and checked before any work
+      for (const auto& e : fs::recursive_directory_iterator(o.resume))
+        if (e.path().filename() == checkpoint_file) {
+          try {
+            (void)dem::io::load_shear_state(e.path().string(), nullptr);
+          } catch (const std::exception& err) {
+            throw dem::io::ConfigError(std::string(err.what()) + "; remove it to recompute that test from its start");
+          }
+        }
+    if (!o.sample.empty()) {  // read and checked before any work
+      std::string made_with;
+      given = dem::io::load_sample(o.sample, &made_with);
+      require_same(o.sample, made_with, cfg, {dem::io::Stage::sample}, sample_keys);
+    }
   } catch (const std::exception& e) {
     std::cerr << "shearbox series: " << e.what() << "\n";
     return 2;
   }
-  fs::path dir = resume ? o.resume : o.out;
-  if (dir.empty()) {
+  fs::path target = resume ? o.resume : o.out;
+  if (target.empty()) {
     char stamp[32];
     const std::time_t now = std::time(nullptr);
     std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
-    dir = fs::path("runs") / stamp;
+    target = fs::path("runs") / stamp;
   }
-  fs::create_directories(dir);
+  std::unique_ptr<RunFolder> folder;
+  try {
+    folder = std::make_unique<RunFolder>(target, resume ? RunFolder::Mode::resume : RunFolder::Mode::fresh, o.overwrite,
+                                         resume ? "--resume" : "--out");
+  } catch (const std::exception& e) {
+    std::cerr << "shearbox series: " << e.what() << "\n";
+    return 2;
+  }
+  const fs::path dir = folder->path();
+  if (folder->staging())
+    std::cout << "shearbox: --overwrite: the new run works in " << dir.string() << " and replaces " << target.string()
+              << " when it has finished\n";
   if (!resume) dem::io::write_atomic((dir / "config.toml").string(), dem::io::to_toml(cfg));
   std::cout << "shearbox: direct shear series, loads";
   for (double L : cfg.normal_loads) std::cout << " " << L;
@@ -173,7 +223,10 @@ int run_series(const SeriesOptions& o) {
   std::signal(SIGTERM, request_stop);
 
   const int nseed = cfg.seeds, nload = static_cast<int>(cfg.normal_loads.size());
-  const int workers = std::max(1, cfg.threads);
+  // series.threads is every thread the run uses: up to that many tests run side by side, each on one
+  // thread (no OpenMP team of its own: teams of concurrent tests spin against each other on a loaded
+  // machine). Results do not depend on it.
+  const int threads = std::max(1, cfg.threads);
   std::mutex print;
   auto last_print = std::make_shared<std::vector<clock::time_point>>(nseed * nload, clock::now());
 
@@ -181,12 +234,16 @@ int run_series(const SeriesOptions& o) {
   std::vector<dem::Sample> samples(nseed);
   std::vector<std::string> errors;
   std::atomic<bool> interrupted{false};
+  std::atomic<int> workers_seen{0}, team_seen{0};  // what the shear tests ran on (summary.json "threads")
   auto pool = [&](int jobs, const std::function<void(int)>& job) {
     std::atomic<int> next{0};
     std::vector<std::thread> th;
-    for (int w = 0; w < std::min(workers, jobs); ++w)
-      th.emplace_back([&] {
-        if (workers > 1) omp_set_num_threads(1);
+    const int workers = std::max(1, std::min(threads, jobs));
+    for (int w = 0; w < workers; ++w)
+      th.emplace_back([&, workers] {
+        omp_set_num_threads(1);
+        workers_seen = std::max(workers_seen.load(), workers);
+        team_seen = std::max(team_seen.load(), omp_get_max_threads());
         for (int k = next++; k < jobs; k = next++) {
           try {
             job(k);
@@ -212,10 +269,6 @@ int run_series(const SeriesOptions& o) {
     }
     return 0;
   };
-  if (!o.sample.empty() && nseed != 1) {
-    std::cerr << "shearbox series: --sample reuses one packing; it cannot go with " << nseed << " seeds\n";
-    return 2;
-  }
   fs::create_directories(dir / "samples");
   pool(nseed, [&](int s) {
     dem::ShearBoxConfig c = cfg.box;
@@ -223,13 +276,13 @@ int run_series(const SeriesOptions& o) {
     dem::io::SeriesConfig one = cfg;
     one.box.seed = c.seed;
     const fs::path saved = dir / "samples" / ("seed_" + std::to_string(c.seed) + ".sample");
-    const std::string reuse = !o.sample.empty() ? o.sample : (resume && fs::exists(saved) ? saved.string() : "");
-    if (!reuse.empty()) {
+    const std::string reuse = given ? o.sample : (resume && fs::exists(saved) ? saved.string() : "");
+    if (given) {
+      samples[s] = std::move(*given);
+    } else if (!reuse.empty()) {
       std::string made_with;
       samples[s] = dem::io::load_sample(reuse, &made_with);
-      if (sample_part(made_with) != sample_part(dem::io::to_toml(one)))
-        throw dem::io::ConfigError("--sample " + reuse + " was made with a different [geometry], [particles], "
-                                   "[material], [contact] or [bonds] configuration than this run's");
+      require_same(reuse, made_with, one, {dem::io::Stage::sample}, sample_keys);
     } else {
       samples[s] = dem::prepare_sample(c, &stop_requested);
       dem::io::save_sample(saved.string(), samples[s], dem::io::to_toml(one));
@@ -263,10 +316,12 @@ int run_series(const SeriesOptions& o) {
     if (resume && fs::exists(ckpt)) {
       std::string made_with;
       st = dem::io::load_shear_state(ckpt.string(), &made_with);
-      if (made_with != config_text || st.normal_load_N != load)
-        throw dem::io::ConfigError(ckpt.string() + " was written by a run with another configuration or load");
+      require_same(ckpt.string(), made_with, one, {}, "than this run");
+      if (st.normal_load_N != load)
+        throw dem::io::ConfigError(ckpt.string() + " is the checkpoint of a test at " + dem::io::format_number(st.normal_load_N) +
+                                   " N, not " + dem::io::format_number(load) + " N");
       std::lock_guard<std::mutex> lk(print);
-      std::printf("  [%g N, seed %d] %s\n", load, s,
+      std::printf("  [%g N, seed %u] %s\n", load, c.seed,
                   st.phase == dem::ShearTestState::Phase::done ? "finished before; not recomputed"
                                                                : "resumed from its checkpoint");
     } else {
@@ -274,13 +329,13 @@ int run_series(const SeriesOptions& o) {
     }
 
     dem::ShearHooks hooks;
-    hooks.progress = [&, job, load, s](const dem::Progress& p) {
+    hooks.progress = [&, job, load, seed = c.seed](const dem::Progress& p) {
       if (o.quiet) return;
       std::lock_guard<std::mutex> lk(print);
       const auto now = clock::now();
       if (std::chrono::duration<double>(now - (*last_print)[job]).count() < 10.0) return;
       (*last_print)[job] = now;
-      std::printf("  [%g N, seed %d] %s %3.0f%%  %.0f steps/s  ETA %.0f s  shear %.1f N  normal %.1f N\n", load, s,
+      std::printf("  [%g N, seed %u] %s %3.0f%%  %.0f steps/s  ETA %.0f s  shear %.1f N  normal %.1f N\n", load, seed,
                   p.phase, 100.0 * p.fraction, p.steps_per_s, p.eta_s, p.shear_force_N, p.normal_force_N);
       std::fflush(stdout);
     };
@@ -395,7 +450,6 @@ int run_series(const SeriesOptions& o) {
                                   {"dilation_m", q.dilation_m}}}});
     peaks_csv << cfg.normal_loads[l] << ',' << peak_mean[l] << ',' << sdev(peaks[l]) << '\n';
   }
-  dem::io::write_atomic((dir / "peaks.csv").string(), peaks_csv.str());
   json summary;
   summary["version"] = "0.1.0";
   summary["loads"] = loads;
@@ -424,10 +478,13 @@ int run_series(const SeriesOptions& o) {
                     {"final_max_speed_m_s", r.final_max_speed}, {"bonds_formed", r.bonds_formed}});
   }
   summary["samples"] = samp;
+  summary["threads"] = {{"configured", threads}, {"tests_side_by_side_max", workers_seen.load()},
+                        {"openmp_threads_per_test_max", team_seen.load()}};
   summary["rayleigh_time_s"] = dem::rayleigh_time(cfg.box.soil, cfg.box.radius_min);
   summary["dt_over_rayleigh"] = cfg.box.dt / dem::rayleigh_time(cfg.box.soil, cfg.box.radius_min);
   summary["run_time_s"] = std::chrono::duration<double>(clock::now() - t_start).count();
-  dem::io::write_atomic((dir / "summary.json").string(), summary.dump(2) + "\n");
+  dem::io::write_all_atomic({{(dir / "peaks.csv").string(), peaks_csv.str()},
+                             {(dir / "summary.json").string(), summary.dump(2) + "\n"}});
 
   // The comparison with the paper's Tables 2 and 3.
   std::printf("\nTable 2: peak shear force [N] (ours: %d packing(s), mean%s)\n", nseed, nseed > 1 ? " +- sd" : "");
@@ -455,7 +512,8 @@ int run_series(const SeriesOptions& o) {
     std::printf("(the paper's cohesions follow from its Table 2 only with a 60 mm box; see README)\n");
   }
   plot(dir, cfg.normal_loads, mc);
-  std::printf("\nwrote %s/summary.json, config.toml, <load>/timeseries.csv, plots; run time %.1f s\n", dir.string().c_str(),
+  folder->commit();
+  std::printf("\nwrote %s/summary.json, config.toml, <load>/timeseries.csv, plots; run time %.1f s\n", target.string().c_str(),
               summary["run_time_s"].get<double>());
   return 0;
 }
@@ -463,33 +521,25 @@ int run_series(const SeriesOptions& o) {
 struct CheckOptions {
   std::string config;
   std::vector<std::string> sets;
+  bool force = false;
 };
 
 int run_check(const CheckOptions& o) {
   try {
     const auto cfg = dem::io::load_series(o.config, o.sets);
     const auto& b = cfg.box;
-    const double a = b.radius_min, c = b.radius_max;
-    const double mean_r3 = b.size_distribution == "uniform_radius" ? (std::pow(c, 4) - std::pow(a, 4)) / (4 * (c - a))
-                                                                    : 0.5 * (a * a * a + c * c * c);
-    const double solid = (1 - b.fill_porosity) * dem::pi * b.box_radius * b.box_radius * 2 * b.ring_height;
-    const double n = solid / (4.0 / 3.0 * dem::pi * mean_r3);
-    const double tr = dem::rayleigh_time(b.soil, a);
-    const double steps_settle = (b.settle_time_max + b.settle_damping_time_max) / b.dt;
-    const double steps_test = (b.load_ramp_time + b.load_hold_time + b.shear_distance / b.shear_speed) / b.dt;
-    // Cost per particle-step measured for this rig on the project's 2-core machine (README, Performance).
-    const double cost = 0.6e-6;
-    std::printf("expected particles          %.0f\n", n);
+    const auto e = dem::io::estimate_run(cfg);
+    const double tr = dem::rayleigh_time(b.soil, b.radius_min);
+    std::printf("expected particles          %.0f\n", e.particles);
     std::printf("Rayleigh time (R_min)       %.4e s\n", tr);
     std::printf("dt / T_R                    %.3f (EDEM advises <= 0.2)\n", b.dt / tr);
-    std::printf("steps: settling (cap)       %.3g\n", steps_settle);
-    std::printf("steps: load + shear / load  %.3g\n", steps_test);
+    std::printf("steps: settling (cap)       %.3g\n", e.settle_steps);
+    std::printf("steps: load + shear / load  %.3g\n", e.test_steps);
     std::printf("loads x seeds               %zu x %d\n", cfg.normal_loads.size(), cfg.seeds);
-    std::printf("memory (estimate)           %.1f MiB\n", (n * 1200.0 + n * 20 * 150.0) / (1 << 20));
-    std::printf("run time (estimate)         %.0f s on %d thread(s) at %.1f us per particle-step\n",
-                n * cost * (steps_settle * cfg.seeds + steps_test * cfg.normal_loads.size() * cfg.seeds) /
-                    std::min<double>(cfg.threads, cfg.normal_loads.size() * cfg.seeds),
-                cfg.threads, cost * 1e6);
+    std::printf("memory (estimate)           %.1f MiB\n", e.memory_bytes / (1 << 20));
+    std::printf("run time (estimate)         %.0f s on %d thread(s) at %.1f us per particle-step\n", e.run_time_s,
+                cfg.threads, dem::io::cost_per_particle_step_s * 1e6);
+    dem::io::check_run_size(cfg, o.force);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "shearbox check: " << e.what() << "\n";
@@ -504,7 +554,7 @@ Runner add_series(CLI::App& app, bool* as_default) {
   sub->add_option("--out", o->out, "Run folder (default: runs/<date-time>)");
   sub->add_option("--config", o->config, "TOML configuration (see `shearbox config --dump`)");
   sub->add_option("--set", o->sets, "Override a key, e.g. --set protocol.shear_distance=0.004 (repeatable)");
-  sub->add_option("--seeds", o->seeds, "Packings per load (overrides series.seeds)");
+  sub->add_option("--seeds", o->seeds, "Packings per load (overrides series.seeds)")->check(CLI::Range(1, 100));
   sub->add_option("--sample", o->sample,
                   "Reuse a settled, bonded sample saved by an earlier run (RUNDIR/samples/seed_<s>.sample)");
   sub->add_option("--resume", o->resume,
@@ -513,20 +563,24 @@ Runner add_series(CLI::App& app, bool* as_default) {
   sub->add_option("--checkpoint-every", o->checkpoint_every,
                   "Seconds of wall time between the checkpoints of each running test (default 60)");
   sub->add_flag("--quiet", o->quiet, "No progress lines");
+  sub->add_flag("--overwrite", o->overwrite,
+                "Replace the results in a non-empty --out folder (the old ones stay until the new run has finished)");
+  sub->add_flag("--force", o->force, "Run even when the memory or run-time estimate is beyond the guard's limit");
   return [sub, o, as_default] { return (sub->parsed() || *as_default) ? run_series(*o) : -1; };
 }
 
 Runner add_config(CLI::App& app) {
-  auto dump = std::make_shared<bool>(false);
+  auto dump = std::make_shared<bool>(false), reference = std::make_shared<bool>(false);
   CLI::App* sub = app.add_subcommand("config", "Configuration helpers");
   sub->add_flag("--dump", *dump, "Print the full default configuration (the paper's parameters) as TOML");
-  return [sub, dump] {
+  sub->add_flag("--reference", *reference, "Print the configuration reference (every key, unit, range, meaning) as Markdown");
+  return [sub, dump, reference] {
     if (!sub->parsed()) return -1;
-    if (!*dump) {
-      std::cerr << "shearbox config: nothing to do; use --dump\n";
+    if (*dump == *reference) {
+      std::cerr << "shearbox config: give one of --dump or --reference\n";
       return 2;
     }
-    std::cout << dem::io::default_shear_toml();
+    std::cout << (*dump ? dem::io::default_shear_toml() : dem::io::parameters_markdown());
     return 0;
   };
 }
@@ -536,6 +590,7 @@ Runner add_check(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("check", "Print derived quantities of a configuration without running it");
   sub->add_option("config", o->config, "TOML configuration (default: the paper's)");
   sub->add_option("--set", o->sets, "Override a key (repeatable)");
+  sub->add_flag("--force", o->force, "Accept a run beyond the memory or run-time guard (exit 0)");
   return [sub, o] { return sub->parsed() ? run_check(*o) : -1; };
 }
 

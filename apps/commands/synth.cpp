@@ -1,6 +1,7 @@
 // `shearbox synth`: synthetic measured data from the DEM (issue 7), with one catalogue effect turned
 // on, for twin experiments: the curve CSV that `calibrate` and `diagnose` read.
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -20,6 +21,7 @@ struct SynthOptions {
   std::vector<std::string> sets;
   unsigned seed = 1;
   double noise = 0.0;
+  bool force = false;
 };
 
 int run_synth(const SynthOptions& o) {
@@ -47,10 +49,15 @@ int run_synth(const SynthOptions& o) {
     if (!(o.noise >= 0.0 && o.noise <= 0.5))
       throw dem::io::ConfigError("--noise " + std::to_string(o.noise) + " is not allowed: 0 ... 0.5 (relative to each curve's peak)");
     if (o.loads.empty()) throw dem::io::ConfigError("--loads: give at least one normal load [N]");
-    for (double l : o.loads)
-      if (!(l > 0.0)) throw dem::io::ConfigError("--loads: every load must be > 0 [N], got " + std::to_string(l));
+    dem::io::check_loads(cfg, o.loads, "--loads");
     cfg.box.seed = o.seed;
     dem::validate(cfg.box);
+    dem::io::SeriesConfig run = cfg;
+    run.normal_loads = o.loads;
+    run.seeds = 1;
+    dem::io::check_run_size(run, o.force);
+    if (std::filesystem::is_directory(o.out))
+      throw dem::io::ConfigError("--out " + o.out + " is a folder; give the name of the CSV file to write");
   } catch (const std::exception& e) {
     std::cerr << "shearbox synth: " << e.what() << "\n";
     return 2;
@@ -92,6 +99,7 @@ Runner add_synth(CLI::App& app) {
   sub->add_option("--out", o->out, "CSV to write: normal_load_N,displacement_m,shear_force_N,dilation_m")->required();
   sub->add_option("--config", o->config, "Base TOML configuration (default: the paper's)");
   sub->add_option("--set", o->sets, "Override a key (repeatable)");
+  sub->add_flag("--force", o->force, "Run even when the memory or run-time estimate is beyond the guard's limit");
   return [sub, o] { return sub->parsed() ? run_synth(*o) : -1; };
 }
 

@@ -53,12 +53,19 @@ void validate(const ImpactSetup& s) {
     throw std::invalid_argument("impact.contact.law = \"" + s.law + "\" is not a registered law; allowed: " + names);
   }
   if (s.wall) {
-    if (!(s.body1.position.z() > 0.0))
+    if (!(s.body1.position.z() > s.body1.radius))
       throw std::invalid_argument(bad("impact.body1.position[2]", s.body1.position.z(),
-                                      "must be > 0: the wall is the plane z = 0 and the sphere starts above it"));
+                                      "must be > impact.body1.radius: the wall is the plane z = 0 and the sphere "
+                                      "starts above it, not touching it"));
   } else {
     const double d = (s.body2.position - s.body1.position).norm();
-    if (!(d > 0.0)) throw std::invalid_argument("impact.body1.position and impact.body2.position coincide");
+    if (!(d > s.body1.radius + s.body2.radius)) {
+      std::ostringstream o;
+      o << "impact.body1.position and impact.body2.position are " << d << " m apart, not more than the sum of the radii "
+        << s.body1.radius + s.body2.radius << " m: the bodies must start apart (an overlap at the start has no "
+        << "incident state to measure the impact from)";
+      throw std::invalid_argument(o.str());
+    }
   }
 }
 

@@ -270,6 +270,8 @@ ShearTestState start_shear_test(const Sample& sample, const ShearBoxConfig& c, d
   if (!(load > 0.0)) throw std::invalid_argument(bad("protocol.normal_loads", load, "every load must be > 0 [N]"));
   ShearTestState st;
   st.system = sample.system;
+  // The test's own guard (a saved sample carries the one it was made with).
+  st.system.settings.max_overlap_fraction = c.max_overlap_fraction;
   if (settling_material(c).young_modulus != c.soil.young_modulus) {  // settled at another G: shear at the material's
     st.system.materials.set_material(0, c.soil);
     st.system.materials.set_material(1, wall_material(c.soil));

@@ -1,5 +1,9 @@
 #include "io/state_codec.hpp"
 
+#include <zlib.h>
+
+#include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -14,7 +18,25 @@ namespace dem::io {
 namespace {
 constexpr char magic[] = "SHEARBOX-SAMPLE";
 constexpr char test_magic[] = "SHEARBOX-TEST\0\0";  // same length as the sample's
-constexpr std::uint32_t version = 2;  // 2: the energy audit
+// 2: the energy audit; 3: a header with the payload's size and CRC-32 and the configuration's CRC-32,
+// and the rolling-resistance setting (a reloaded sample had lost it).
+constexpr std::uint32_t version = 3;
+
+std::uint32_t crc32_of(const char* data, std::size_t n) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  while (n > 0) {  // zlib takes at most uInt bytes a call
+    const uInt chunk = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
+    crc = crc32(crc, reinterpret_cast<const Bytef*>(data), chunk);
+    data += chunk;
+    n -= chunk;
+  }
+  return static_cast<std::uint32_t>(crc);
+}
+std::string hex(std::uint32_t v) {
+  char b[16];
+  std::snprintf(b, sizeof b, "%08x", v);
+  return b;
+}
 
 // Types stored as their bytes: trivially copyable ones, and the fixed-size Eigen vector (three doubles,
 // no alignment padding: Vec3 is declared DontAlign) and the plain structs built from it.
@@ -90,6 +112,7 @@ struct StateCodec {
     w.pod(s.settings.max_overlap_fraction);
     w.pod(s.settings.allow_large_dt);
     w.pod(s.settings.max_energy_gain);
+    w.pod(s.settings.rolling_friction);
     w.pod(s.time);
     w.pod(s.steps);
     w.str(std::string(law_name(s.law)));
@@ -163,6 +186,7 @@ struct StateCodec {
     s.settings.max_overlap_fraction = r.pod<double>();
     s.settings.allow_large_dt = r.pod<bool>();
     s.settings.max_energy_gain = r.pod<double>();
+    s.settings.rolling_friction = r.pod<double>();
     s.time = r.pod<double>();
     s.steps = r.pod<std::uint64_t>();
     const std::string law = r.str();
@@ -238,14 +262,28 @@ struct StateCodec {
   }
 };
 
+namespace {
+// File layout: magic (16 bytes) | version (u32) | payload size (u64) | payload CRC-32 (u32) |
+// configuration CRC-32 (u32) | payload (the configuration text first, then the state).
+void save_framed(const std::string& path, const char* file_magic, const std::string& config_text, const Writer& body) {
+  const std::string payload = body.o.str();
+  Writer w;
+  w.o.write(file_magic, sizeof magic);
+  w.pod(version);
+  w.pod<std::uint64_t>(payload.size());
+  w.pod(crc32_of(payload.data(), payload.size()));
+  w.pod(crc32_of(config_text.data(), config_text.size()));
+  w.o.write(payload.data(), static_cast<std::streamsize>(payload.size()));
+  write_atomic(path, w.o.str());
+}
+}  // namespace
+
 void save_sample(const std::string& path, const Sample& sample, const std::string& config_text) {
   Writer w;
-  w.o.write(magic, sizeof magic);
-  w.pod(version);
   w.str(config_text);
   w.pod(sample.report);
   StateCodec::write(w, sample.system);
-  write_atomic(path, w.o.str());
+  save_framed(path, magic, config_text, w);
 }
 
 namespace {
@@ -261,7 +299,21 @@ Reader open_state(const std::string& path, const char* expected_magic, const cha
   r.at = sizeof magic;
   if (const auto v = r.pod<std::uint32_t>(); v != version)
     throw std::runtime_error(path + ": " + what + " file version " + std::to_string(v) + ", this build reads version " +
-                             std::to_string(version));
+                             std::to_string(version) + " (make the file again with this build)");
+  const auto size = r.pod<std::uint64_t>();
+  const auto crc = r.pod<std::uint32_t>();
+  const auto config_crc = r.pod<std::uint32_t>();
+  if (size != r.data.size() - (r.at + 0))
+    throw std::runtime_error(path + ": corrupt " + what + " file: its header gives a payload of " + std::to_string(size) +
+                             " bytes, the file holds " + std::to_string(r.data.size() - r.at) + " (truncated or damaged)");
+  if (const auto actual = crc32_of(r.data.data() + r.at, r.data.size() - r.at); actual != crc)
+    throw std::runtime_error(path + ": corrupt " + what + " file: the payload's CRC-32 is " + hex(actual) +
+                             ", its header says " + hex(crc) + " (the file was damaged after it was written)");
+  const std::size_t payload_at = r.at;
+  const std::string cfg = r.str();
+  if (crc32_of(cfg.data(), cfg.size()) != config_crc)
+    throw std::runtime_error(path + ": corrupt " + what + " file: its configuration does not match the header's hash");
+  r.at = payload_at;
   return r;
 }
 }  // namespace
@@ -279,8 +331,6 @@ Sample load_sample(const std::string& path, std::string* config_text) {
 
 void save_shear_state(const std::string& path, const ShearTestState& st, const std::string& config_text) {
   Writer w;
-  w.o.write(test_magic, sizeof magic);
-  w.pod(version);
   w.str(config_text);
   for (double v : {st.normal_load_N, st.disk_vz, st.x0, st.z0, st.t_start, st.normal_sum}) w.pod(v);
   w.pod(st.phase);
@@ -293,7 +343,7 @@ void save_shear_state(const std::string& path, const ShearTestState& st, const s
   w.vec(res.records);
   w.vec(res.breaks);
   StateCodec::write(w, st.system);
-  write_atomic(path, w.o.str());
+  save_framed(path, test_magic, config_text, w);
 }
 
 ShearTestState load_shear_state(const std::string& path, std::string* config_text) {

@@ -1,5 +1,6 @@
 #include "io/toml_config.hpp"
 
+#include <filesystem>
 #include <sstream>
 
 namespace dem::io {
@@ -11,14 +12,21 @@ std::string list(const std::vector<std::string>& v) {
   for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
   return s;
 }
-std::string show(const toml::node& n) {
+}  // namespace
+
+std::string show_node(const toml::node& n) {
   std::ostringstream o;
   n.visit([&](const auto& v) { o << v; });
   return o.str();
 }
-}  // namespace
 
 toml::table parse_toml(const std::string& path_or_text, bool from_text) {
+  if (!from_text) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path_or_text, ec))
+      throw ConfigError(path_or_text + " is a directory, not a TOML file");
+    if (!std::filesystem::exists(path_or_text, ec)) throw ConfigError(path_or_text + ": no such file");
+  }
   try {
     return from_text ? toml::parse(path_or_text) : toml::parse_file(path_or_text);
   } catch (const toml::parse_error& e) {
@@ -80,7 +88,7 @@ double get_number(const toml::table& t, const std::string& where, const std::str
   const toml::node* n = t.get(key);
   if (!n) return fallback;
   if (auto d = n->value<double>()) return *d;  // integers convert too
-  throw ConfigError(join(where, key) + " = " + show(*n) + " is not allowed: expected a number");
+  throw ConfigError(join(where, key) + " = " + show_node(*n) + " is not allowed: expected a number");
 }
 
 std::string get_string(const toml::table& t, const std::string& where, const std::string& key,
@@ -88,7 +96,7 @@ std::string get_string(const toml::table& t, const std::string& where, const std
   const toml::node* n = t.get(key);
   if (!n) return fallback;
   const auto s = n->value<std::string>();
-  if (!s) throw ConfigError(join(where, key) + " = " + show(*n) + " is not allowed: expected a string");
+  if (!s) throw ConfigError(join(where, key) + " = " + show_node(*n) + " is not allowed: expected a string");
   if (!allowed.empty()) {
     bool ok = false;
     for (const auto& a : allowed) ok = ok || a == *s;
@@ -100,8 +108,8 @@ std::string get_string(const toml::table& t, const std::string& where, const std
 bool get_bool(const toml::table& t, const std::string& where, const std::string& key, bool fallback) {
   const toml::node* n = t.get(key);
   if (!n) return fallback;
-  if (auto b = n->value<bool>()) return *b;
-  throw ConfigError(join(where, key) + " = " + show(*n) + " is not allowed: expected true or false");
+  if (n->is_boolean()) return *n->value<bool>();
+  throw ConfigError(join(where, key) + " = " + show_node(*n) + " is not allowed: expected true or false");
 }
 
 Vec3 get_vec3(const toml::table& t, const std::string& where, const std::string& key, const Vec3& fallback) {
@@ -118,14 +126,14 @@ Vec3 get_vec3(const toml::table& t, const std::string& where, const std::string&
     }
     if (ok) return v;
   }
-  throw ConfigError(join(where, key) + " = " + show(*n) + " is not allowed: expected an array of 3 numbers");
+  throw ConfigError(join(where, key) + " = " + show_node(*n) + " is not allowed: expected an array of 3 numbers");
 }
 
 const toml::table* get_table(const toml::table& t, const std::string& where, const std::string& key) {
   const toml::node* n = t.get(key);
   if (!n) return nullptr;
   if (const toml::table* tt = n->as_table()) return tt;
-  throw ConfigError(join(where, key) + " = " + show(*n) + " is not allowed: expected a table [" + join(where, key) +
+  throw ConfigError(join(where, key) + " = " + show_node(*n) + " is not allowed: expected a table [" + join(where, key) +
                     "]");
 }
 

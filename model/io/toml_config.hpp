@@ -27,6 +27,8 @@ std::string get_string(const toml::table& t, const std::string& where, const std
                        const std::string& fallback, const std::vector<std::string>& allowed);
 bool get_bool(const toml::table& t, const std::string& where, const std::string& key, bool fallback);
 Vec3 get_vec3(const toml::table& t, const std::string& where, const std::string& key, const Vec3& fallback);
+// A node as the user wrote it (for messages).
+std::string show_node(const toml::node& n);
 const toml::table* get_table(const toml::table& t, const std::string& where, const std::string& key);
 
 }  // namespace dem::io
