@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""What three measured peaks can say about the base model (issue 7, the paper's soil).
+"""What three measured peaks can say about the base model (docs/diagnosis.md, the paper's soil).
 
 `shearbox diagnose` compares curves; the paper gives only three peaks, which it refuses. This script
 does the part that peaks allow, with the same criterion (BIC, delta_BIC <= -10 to name an effect),

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the verification table in README.md (between the VERIFICATION markers) from
+# Regenerates the verification table in docs/verification.md (between the VERIFICATION markers) from
 # `shearbox verify --markdown`, for every registered law. Run after `bash scripts/setup.sh`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,10 +20,10 @@ tmp=$(mktemp)
 python3 - "$tmp" <<'PY'
 import re, sys
 table = open(sys.argv[1]).read()
-readme = open("README.md").read()
+readme = open("docs/verification.md").read()
 new = re.sub(r"<!-- VERIFICATION:BEGIN.*?<!-- VERIFICATION:END -->\n", table, readme, flags=re.S)
-open("README.md.tmp", "w").write(new)
+open("docs/verification.md.tmp", "w").write(new)
 PY
-mv README.md.tmp README.md
+mv docs/verification.md.tmp docs/verification.md
 rm -f "$tmp"
-echo "README.md verification table updated"
+echo "docs/verification.md verification table updated"

@@ -14,16 +14,16 @@ target_include_directories(validation_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_compile_definitions(validation_tests PRIVATE SHEARBOX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 include(Catch)
 catch_discover_tests(validation_tests TEST_SPEC "[validation]~[synthetic]~[twin]" PROPERTIES LABELS validation)
-# The synthetic-truth calibration (issue 6): the longest validation test, on its own with its time limit.
+# The synthetic-truth calibration (docs/calibration.md): the longest validation test, on its own with its time limit.
 add_test(NAME "calibration: synthetic truth recovered from DEM curves"
          COMMAND validation_tests "[synthetic]" --durations yes)
 set_tests_properties("calibration: synthetic truth recovered from DEM curves" PROPERTIES
                      LABELS "validation;synthetic" TIMEOUT 3000)
-# The twin experiments of the diagnosis (issue 7): 20 draws with hidden effects. Issue 7 is BLOCKED on
-# this gate (README, Diagnosis: measured 17-18 of 20 named, parameters within 20 % in too few draws on
-# the reduced specimen), so it is not part of the default test set, unchanged, until it passes:
+# The twin experiments of the diagnosis: 20 draws with hidden effects. The diagnosis is blocked on this
+# gate (docs/diagnosis.md: 17-18 of 20 named, parameters within 20 % in too few draws on the reduced
+# specimen), so it is not part of the default test set, unchanged, until it passes:
 #   cmake -S . -B build -DSHEARBOX_BLOCKED_GATES=ON && ctest --test-dir build -L twin --output-on-failure
-option(SHEARBOX_BLOCKED_GATES "Register the gated tests of blocked issues (issue 7's twin experiments)" OFF)
+option(SHEARBOX_BLOCKED_GATES "Register the gated tests that do not pass yet (the diagnosis' twin experiments)" OFF)
 if(SHEARBOX_BLOCKED_GATES)
   add_test(NAME "diagnose: twin experiments find the hidden effect"
            COMMAND validation_tests "[twin]" --durations yes)
@@ -34,7 +34,7 @@ catch_discover_tests(validation_tests TEST_SPEC "[regression]" PROPERTIES LABELS
 # Corrupt checkpoints and samples (docs/reliability.md): seconds, so also under the sanitizers.
 catch_discover_tests(validation_tests TEST_SPEC "[integrity]" PROPERTIES LABELS "regression;reliability")
 
-# Reliability (issue 8): SIGKILL at a random moment (the seed is logged), SIGINT, then --resume:
+# Reliability (docs/reliability.md): SIGKILL at a random moment (the seed is logged), SIGINT, then --resume:
 # outputs bit-identical to an uninterrupted run, finished tests never recomputed.
 add_test(NAME "series: killed or interrupted and resumed gives bit-identical results"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/kill_and_resume.sh $<TARGET_FILE:shearbox>

@@ -1,4 +1,4 @@
-// Synthetic truth for the five-step calibration, with the DEM itself (issue 6, gated in CI):
+// Synthetic truth for the five-step calibration, with the DEM itself (docs/calibration.md, gated in CI):
 // draw a bond radius and a shear modulus (both away from Table 1's), simulate "measured" curves on a
 // packing the calibration never uses, calibrate back on other packings, and score the recovery.
 //

@@ -1,4 +1,4 @@
-// Twin experiments for `shearbox diagnose` (issue 7, gated in CI): each draw hides one catalogue effect
+// Twin experiments for `shearbox diagnose` (docs/diagnosis.md): each draw hides one catalogue effect
 // (or none) in synthetic curves from a packing the diagnosis never uses, with white noise; the
 // diagnosis sees only the training curves and must name the effect, fit its parameter and predict
 // held-out loads better than the base model.

@@ -1,4 +1,4 @@
-// Gated: the Mohr-Coulomb fit of the paper's Table 2 reproduces SPEC §4 within 0.1 %.
+// Gated: the Mohr-Coulomb fit of the paper's Table 2 reproduces the paper's Table 3 fit (docs/validation.md) within 0.1 %.
 #include <catch2/catch.hpp>
 
 #include "analysis/mohr_coulomb.hpp"
@@ -7,7 +7,7 @@
 
 using namespace dem::analysis;
 
-TEST_CASE("Mohr-Coulomb of the paper's Table 2 (SPEC §4)", "[validation]") {
+TEST_CASE("Mohr-Coulomb of the paper's Table 2 (docs/validation.md)", "[validation]") {
   auto t = validation::read_csv(std::string(SHEARBOX_DATA_DIR) + "/kotrocz2016/table2.csv");
   const auto& N = t["normal_load_N"];
   REQUIRE(N.size() == 3);

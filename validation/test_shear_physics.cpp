@@ -11,7 +11,7 @@ using namespace dem;
 
 namespace {
 ShearBoxConfig reduced() {
-  ShearBoxConfig c;  // the paper's parameters (Table 1, SPEC §3)
+  ShearBoxConfig c;  // the paper's parameters (Table 1)
   c.shear_distance = 1e-3;
   c.shear_speed = 3.32e-3;
   c.record_interval = 2e-3;

@@ -1,4 +1,4 @@
-// `shearbox synth`: synthetic measured data from the DEM (issue 7), with one catalogue effect turned
+// `shearbox synth`: synthetic measured data from the DEM (docs/diagnosis.md), with one catalogue effect turned
 // on, for twin experiments: the curve CSV that `calibrate` and `diagnose` read.
 #include <cstdio>
 #include <filesystem>

@@ -1,6 +1,6 @@
 #pragma once
 // Parallel bonds in the form of EDEM's "Hertz-Mindlin with bonding" (after Potyondy & Cundall 2004),
-// SPEC §2. A bond joins two spheres whose contact radii overlapped at formation and carries, from zero,
+// docs/theory.md, the bond model. A bond joins two spheres whose contact radii overlapped at formation and carries, from zero,
 //   dFn = -S_n A vn dt,  dFt = -S_t A vt dt,  dMn = -S_t J wn dt,  dMt = -S_n (J/2) wt dt
 // with A = pi R_B^2, J = pi R_B^4 / 2, (vn, vt) the relative velocity of the bond's contact point
 // (spins included) along/across the bond axis and (wn, wt) the relative spin along/across it.

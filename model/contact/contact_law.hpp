@@ -44,7 +44,7 @@ struct ContactForce {
   Vec3 on_i(const Vec3& n) const { return tangential - normal * n; }
 };
 
-// How the tensile part of the normal damping near separation is treated (SPEC §1).
+// How the tensile part of the normal damping near separation is treated (docs/theory.md, the contact model).
 enum class TensileDamping { keep, clip };
 
 template <class L>

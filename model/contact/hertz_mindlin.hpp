@@ -1,5 +1,5 @@
 #pragma once
-// EDEM "Hertz-Mindlin (no slip)" contact law (SPEC §1; EDEM 2.7 theory reference; Mindlin 1949,
+// EDEM "Hertz-Mindlin (no slip)" contact law (docs/theory.md, the contact model; EDEM 2.7 theory reference; Mindlin 1949,
 // Tsuji et al. 1992):
 //   Fn  = 4/3 E* sqrt(R*) dn^{3/2},          Sn = 2 E* sqrt(R* dn)
 //   Fnd = -2 sqrt(5/6) beta sqrt(Sn m*) vn

@@ -1,5 +1,5 @@
 #pragma once
-// What the simulation gets wrong (issue 7): compare a frozen base model with measured direct shear
+// What the simulation gets wrong (docs/diagnosis.md): compare a frozen base model with measured direct shear
 // curves, fit each catalogue effect's one parameter, rank the effects by an information criterion that
 // accounts for correlated residuals, name one only when it beats `none` clearly, and measure the gain.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// What a direct shear machine records, given what the ring does (issue 7's rig extensions). The DEM
+// What a direct shear machine records, given what the ring does (the diagnosis' rig extensions, docs/diagnosis.md). The DEM
 // moves the ring at a prescribed speed and gives its resisting force F(x); the instruments read the
 // actuator's travel and the load cell's force. Three departures, each off at 0:
 //   box_friction mu_b:       the load cell also carries ring-on-ring friction, F_rec = F + mu_b N (x > 0);

@@ -162,7 +162,7 @@ Material settling_material(const ShearBoxConfig& c) {
   if (c.settle_shear_modulus > 0.0) m.young_modulus = 2.0 * c.settle_shear_modulus * (1.0 + m.poisson_ratio);
   return m;
 }
-// The rig's walls: rigid in the contact mixing; their own modulus is the soil's (SPEC §1).
+// The rig's walls: rigid in the contact mixing; their own modulus is the soil's (docs/theory.md, the contact model).
 Material wall_material(const Material& soil) { return {"wall", soil.young_modulus, soil.poisson_ratio, soil.density}; }
 }  // namespace
 

@@ -1,5 +1,5 @@
 #pragma once
-// The direct shear test of Kotrocz & Kerenyi (2016) as phases over a System (SPEC §3):
+// The direct shear test of Kotrocz & Kerenyi (2016) as phases over a System (docs/theory.md, the rig and the protocol):
 //   fill -> settle under gravity (and, only if configured and needed, an explicit damped phase)
 //   -> bond -> load through a rigid disk free to move vertically -> shear the upper ring.
 // Walls: base plane; lower ring (fixed) with a rim flange at the shear plane; upper ring (moving) with
@@ -60,7 +60,7 @@ struct ShearBoxConfig {
   double shear_distance = 8e-3;     // [m]
   double record_interval = 0.01;    // [s]
   bool disk_moves_with_ring = true;
-  // Extensions beyond the paper's model (issue 7), each off at 0. rolling_resistance acts in the
+  // Extensions beyond the paper's model (docs/diagnosis.md), each off at 0. rolling_resistance acts in the
   // contacts from the fill on; the other three act on what the instruments record (load_train.hpp).
   struct Extensions {
     double machine_compliance = 0.0;  // [N/m] stiffness k of the shear load train (0 = rigid)

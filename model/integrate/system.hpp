@@ -136,7 +136,7 @@ class System {
   bool energy_ref_set_ = false;
 };
 
-// Smallest Rayleigh time over the particles (SPEC §1).
+// Smallest Rayleigh time over the particles (docs/theory.md, the contact model).
 double rayleigh_time_step(const System& s);
 
 }  // namespace dem

@@ -1,5 +1,5 @@
 #pragma once
-// Materials and their per-pair mixing (SPEC §1), done once at set-up and never in the force loop.
+// Materials and their per-pair mixing (docs/theory.md, the contact model), done once at set-up and never in the force loop.
 #include <string>
 #include <vector>
 

@@ -1,7 +1,7 @@
 #pragma once
 // Rigid analytic walls. Each wall is a surface with a closest-point query; a sphere touches it where
 // the closest point lies within its radius. Walls use the particles' contact law with the rigid-wall
-// limits of the material mixing (SPEC §1). Motion is prescribed (a velocity the rig may change), or,
+// limits of the material mixing (docs/theory.md, the contact model). Motion is prescribed (a velocity the rig may change), or,
 // for a wall with a mass and a free axis, integrated by the rig.
 #include <string>
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Kill-and-resume test (issue 8): a series killed with SIGKILL at a random moment, or stopped with
+# Kill-and-resume test (docs/reliability.md): a series killed with SIGKILL at a random moment, or stopped with
 # SIGINT, and then resumed with `shearbox series --resume` must give bit-identical outputs to an
 # uninterrupted run, and must not recompute a test that had finished.
 # Usage: kill_and_resume.sh SHEARBOX CONFIG WORKDIR [SEED]

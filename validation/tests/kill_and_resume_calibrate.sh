@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Kill-and-resume test of `shearbox calibrate` (issue 8): a calibration killed with SIGKILL at a random
+# Kill-and-resume test of `shearbox calibrate` (docs/reliability.md): a calibration killed with SIGKILL at a random
 # moment (the seed is logged) and continued with --resume gives the same summary.json as an
 # uninterrupted one, and the resumed run takes the finished tests from the probe journal.
 # Usage: kill_and_resume_calibrate.sh SHEARBOX DATA_DIR WORKDIR [SEED]

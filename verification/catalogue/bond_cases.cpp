@@ -1,4 +1,4 @@
-// Bond checks (SPEC §2 and §5): stiffness and strength of two bonded spheres, no break in compression,
+// Bond checks (docs/theory.md, the bond model; docs/verification.md): stiffness and strength of two bonded spheres, no break in compression,
 // the bonded-chain cantilever against the exact discrete beam, objectivity under rigid-body motion,
 // order independence, energy conservation, and the paper's bond breaking at tau_c / S_t.
 #include <cmath>
@@ -11,7 +11,7 @@ namespace dem::verification {
 
 namespace {
 
-// SPEC §5 two-sphere parameters: R = 5 mm, R_B = R, S_n = 1e10, S_t = 5e9 N/m^3, sigma_c = tau_c = 1 MPa.
+// Two-sphere parameters of the bond checks (docs/verification.md): R = 5 mm, R_B = R, S_n = 1e10, S_t = 5e9 N/m^3, sigma_c = tau_c = 1 MPa.
 constexpr double R5 = 0.005;
 BondParams spec_bond() { return {1e10, 5e9, 1e6, 1e6, R5, false}; }
 constexpr double kA = 1e10 * pi * R5 * R5;                   // axial  S_n A = 7.853982e5 N/m
@@ -139,7 +139,7 @@ std::vector<CaseResult> cantilever(const AnyLaw&) {
     s.particles.motion[0] = Motion::fixed;
     s.particles.f_ext[n] = Vec3(0, P, 0);
     s.settings.particle_contacts = false;
-    // Exact small-deformation solution of the discrete chain (SPEC §5).
+    // Exact small-deformation solution of the discrete chain (docs/verification.md).
     const double w_exact = P * L * L * n * (4.0 * n * n - 1.0) / (12.0 * kB) + n * P / kS;
     const double th_exact = P * L * n * n / (2.0 * kB);
     // Viscous damping about critical for an estimate of the lowest mode that errs low (all free mass
@@ -359,7 +359,7 @@ std::vector<CaseResult> paper_bond(const AnyLaw&) {
 std::vector<Group> bond_groups() {
   // The bond law does not depend on the contact law (contacts are off in these cases): law_independent.
   return {
-      {"bond_stiffness", "two bonded spheres: axial, shear, twist, bending stiffness (SPEC §5)", bond_stiffness, true},
+      {"bond_stiffness", "two bonded spheres: axial, shear, twist, bending stiffness (docs/verification.md)", bond_stiffness, true},
       {"bond_strength", "two bonded spheres: each failure mode at its analytic load; none in compression",
        bond_strength, true},
       {"cantilever", "bonded-chain cantilever against the exact discrete beam, n = 1 ... 20", cantilever, true},

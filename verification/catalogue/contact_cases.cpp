@@ -1,5 +1,5 @@
 // Contact-law checks: static Hertz closed forms, material mixing, and the Chung & Ooi (2011) impact
-// benchmarks (Granular Matter 13:643-656), with the setups and expected values of SPEC §5.
+// benchmarks (Granular Matter 13:643-656), with the setups and expected values in docs/verification.md.
 #include <cmath>
 #include <string>
 
@@ -16,7 +16,7 @@ struct Mat {
   const char* name;
   double E, nu, rho;
 };
-// Chung & Ooi 2011, Table 1 (as restated in SPEC §5).
+// Chung & Ooi 2011, Table 1.
 constexpr Mat glass{"glass", 4.8e10, 0.20, 2800}, limestone{"limestone", 2.0e10, 0.25, 2500},
     al_alloy{"al_alloy", 7.0e10, 0.30, 2699}, mg_alloy{"mg_alloy", 4.0e10, 0.35, 1800},
     al_oxide{"al_oxide", 3.8e11, 0.23, 4000}, cast_iron{"cast_iron", 1.0e11, 0.25, 7000},
@@ -174,7 +174,7 @@ std::vector<CaseResult> chung_ooi_3(const AnyLaw& law) {
       out.push_back(at_least(name + "/steps", "steps per contact", 80.0, r.steps_per_contact));
     }
   }
-  // With the total normal force clipped at zero the achieved restitution is higher (SPEC §1).
+  // With the total normal force clipped at zero the achieved restitution is higher (docs/theory.md, the contact model).
   for (auto [e, achieved] : {std::pair{0.2, 0.3249}, std::pair{0.5, 0.5503}, std::pair{0.8, 0.8081}}) {
     ImpactSetup s = on_wall(law, al_oxide, 0.0025, Vec3(0, 0, -3.9), e, 0.0);
     s.tensile = TensileDamping::clip;

@@ -1,6 +1,6 @@
 // Integrator checks: free fall (exact under velocity Verlet), a sphere sliding into rolling on a rough
 // plane (t = 2 v0/(7 mu g), v = 5 v0/7), energy of elastic frictionless impacts, and the order of
-// convergence in dt of an elastic impact (SPEC §5).
+// convergence in dt of an elastic impact (docs/verification.md).
 #include <cmath>
 #include <string>
 

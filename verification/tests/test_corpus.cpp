@@ -1,4 +1,4 @@
-// The malformed-input corpus (issue 8): every file under verification/corpus is given to the reader it
+// The malformed-input corpus (docs/reliability.md): every file under verification/corpus is given to the reader it
 // targets; corpus/expected.txt says, per file, "OK" (accepted) or a fragment the rejection message must
 // contain (the line or key and the problem). A crash, a hang or an unexpected exception fails the test,
 // and so does a corpus file without an expectation. The fuzz targets (scripts/fuzz.sh) use the same

@@ -1,4 +1,4 @@
-// The model extensions of issue 7, each against a closed form or a limiting case:
+// The model extensions of the diagnosis (docs/diagnosis.md), each against a closed form or a limiting case:
 //  - rolling resistance (Ai et al. 2011 type A): a sphere spinning on a fixed sphere without friction
 //    is slowed at the constant rate mu_r R* F_n / I and stops at t = I w0 / (mu_r R* F_n); a spin about
 //    the contact normal (twisting) is not resisted; mu_r = 0 leaves the spin alone;

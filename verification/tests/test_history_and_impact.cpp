@@ -1,5 +1,5 @@
 // Contact history across neighbour-list rebuilds, and `run_impact` with random valid inputs
-// against the Hertz closed forms (Johnson 1985; SPEC §5).
+// against the Hertz closed forms (Johnson 1985; docs/verification.md).
 #include <catch2/catch.hpp>
 #include <random>
 

@@ -1,4 +1,4 @@
-// Determinism across thread counts on a dense packing (issue 5): the benchmark's workload C with
+// Determinism across thread counts on a dense packing (docs/benchmarks.md): the benchmark's workload C with
 // 27000 spheres (above the parallel threshold, so every OpenMP loop really splits) run 200 steps on
 // one and on two threads gives the same positions, velocities and spins bit for bit.
 #include <catch2/catch.hpp>
