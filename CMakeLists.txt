@@ -37,6 +37,7 @@ if(SHEARBOX_FUZZ)
   return()
 endif()
 
+include(cmake/paper_reference.cmake)
 add_subdirectory(model)
 add_subdirectory(verification)
 add_subdirectory(apps)

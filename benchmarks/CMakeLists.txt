@@ -1,7 +1,7 @@
 # Google Benchmark suite (not part of the test run except a short smoke, label benchmark-smoke).
 find_package(benchmark REQUIRED)
-add_executable(dem_benchmarks bench_kernels.cpp bench_steps.cpp workloads.cpp)
-target_link_libraries(dem_benchmarks PRIVATE dem_model benchmark::benchmark benchmark::benchmark_main)
+add_executable(dem_benchmarks bench_kernels.cpp bench_steps.cpp)
+target_link_libraries(dem_benchmarks PRIVATE dem_rig benchmark::benchmark benchmark::benchmark_main)
 set_target_properties(dem_benchmarks PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # The smoke run: every kernel and the small whole-step workloads once, briefly; no timing is asserted.
 add_test(NAME benchmarks.smoke
@@ -9,6 +9,6 @@ add_test(NAME benchmarks.smoke
 set_tests_properties(benchmarks.smoke PROPERTIES LABELS benchmark-smoke)
 
 # The peer race (benchmarks/peers/race.sh): our side, reading and writing LAMMPS data files.
-add_executable(race_ours peers/race_ours.cpp workloads.cpp)
-target_link_libraries(race_ours PRIVATE dem_model nlohmann_json::nlohmann_json)
+add_executable(race_ours peers/race_ours.cpp)
+target_link_libraries(race_ours PRIVATE dem_rig nlohmann_json::nlohmann_json)
 set_target_properties(race_ours PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

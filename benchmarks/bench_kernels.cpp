@@ -7,7 +7,7 @@
 #include "bonds/bonds.hpp"
 #include "contact/registry.hpp"
 #include "neighbours/neighbour_list.hpp"
-#include "workloads.hpp"
+#include "experiments/workloads.hpp"
 
 namespace {
 
@@ -45,7 +45,7 @@ BENCHMARK_TEMPLATE(BM_ContactLaw, dem::HertzMindlinEDEM);
 BENCHMARK_TEMPLATE(BM_ContactLaw, dem::HertzMindlinIncremental);
 
 void BM_BondUpdate(benchmark::State& state) {
-  dem::Sample s = bench::shear_box_sample(true);
+  dem::Sample s = dem::workloads::shear_box_sample(true);
   dem::BondOutput out;
   for (auto _ : state) dem::update_bonds(s.system.bonds, s.system.particles, 1e-5, 0.0, out);
   state.counters["bonds"] = static_cast<double>(s.system.bonds.size());
@@ -56,7 +56,7 @@ void BM_BondUpdate(benchmark::State& state) {
 BENCHMARK(BM_BondUpdate);
 
 void BM_NeighbourRebuild(benchmark::State& state) {
-  const dem::System s = bench::dense_packing(static_cast<std::size_t>(state.range(0)));
+  const dem::System s = dem::workloads::dense_packing(static_cast<std::size_t>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(dem::find_pairs(s.particles.x, s.particles.radius, s.settings.skin));
   state.SetComplexityN(state.range(0));
   state.counters["ns_per_particle"] = benchmark::Counter(static_cast<double>(state.range(0)),

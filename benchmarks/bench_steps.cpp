@@ -3,7 +3,7 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
-#include "workloads.hpp"
+#include "experiments/workloads.hpp"
 
 namespace {
 
@@ -16,7 +16,7 @@ void report(benchmark::State& state, std::size_t n, int steps_per_iteration) {
 void BM_ShearBoxStep(benchmark::State& state) {
   const bool bonded = state.range(0) == 1;
   omp_set_num_threads(static_cast<int>(state.range(1)));
-  dem::System s = bench::shear_box_sample(bonded).system;
+  dem::System s = dem::workloads::shear_box_sample(bonded).system;
   if (bonded) {  // workload B: shearing
     s.walls[dem::rig::upper_ring].velocity.x() = 0.83e-3;
     s.walls[dem::rig::upper_rim].velocity.x() = 0.83e-3;
@@ -30,7 +30,7 @@ BENCHMARK(BM_ShearBoxStep)->Args({0, 1})->Args({0, 2})->Args({1, 1})->Args({1, 2
 
 void BM_DenseStep(benchmark::State& state) {
   omp_set_num_threads(static_cast<int>(state.range(1)));
-  dem::System s = bench::dense_packing(static_cast<std::size_t>(state.range(0)));
+  dem::System s = dem::workloads::dense_packing(static_cast<std::size_t>(state.range(0)));
   const int steps = state.range(0) >= 100000 ? 2 : 20;
   for (auto _ : state) s.run(steps);
   report(state, s.particles.size(), steps);

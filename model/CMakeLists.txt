@@ -1,5 +1,11 @@
-# The physics library: no files, no command line.
-add_library(dem_model
+# The library in layers, bottom up; each target links only the layers below it, and the test
+# `layers.includes` (scripts/check_layers.py) fails if a file includes a header of a higher layer.
+#   dem_core       the physics: materials, particles, contact laws, walls, neighbours, bonds, integrator
+#   dem_rig        experiments over the core: the two-body impact, the shear box, the load train, workloads
+#   dem_workflows  what is computed from many tests: peaks and Mohr-Coulomb, calibration, diagnosis (GSL)
+#   dem_io         files and formats: the parameter table, TOML, CSV, JSON, VTK, checkpoints, the journal
+# No file format and no command line below dem_io.
+add_library(dem_core
   materials/materials.cpp
   particles/particles.cpp
   contact/registry.cpp
@@ -7,17 +13,25 @@ add_library(dem_model
   neighbours/neighbour_list.cpp
   bonds/bonds.cpp
   integrate/system.cpp
+)
+target_include_directories(dem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dem_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+
+add_library(dem_rig
   experiments/impact.cpp
   experiments/shear_box.cpp
   experiments/load_train.cpp
+  experiments/workloads.cpp
+)
+target_link_libraries(dem_rig PUBLIC dem_core)
+
+add_library(dem_workflows
   analysis/mohr_coulomb.cpp
   calibration/calibration.cpp
   diagnosis/diagnosis.cpp
 )
-target_include_directories(dem_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dem_model PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX GSL::gsl)
+target_link_libraries(dem_workflows PUBLIC dem_rig GSL::gsl)
 
-# Files and formats (TOML, JSON): kept apart from the physics.
 add_library(dem_io
   io/toml_config.cpp
   io/impact_config.cpp
@@ -27,5 +41,4 @@ add_library(dem_io
   io/state_codec.cpp
   io/measured_data.cpp
 )
-target_include_directories(dem_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dem_io PUBLIC dem_model tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
+target_link_libraries(dem_io PUBLIC dem_workflows tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)

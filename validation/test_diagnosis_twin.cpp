@@ -22,7 +22,7 @@
 #include <map>
 #include <random>
 
-#include "commands/journal.hpp"
+#include "io/probe_journal.hpp"
 #include "diagnosis/diagnosis.hpp"
 #include "io/shear_config.hpp"
 
@@ -66,7 +66,7 @@ TEST_CASE("twin experiments: the diagnosis finds the hidden effect, its size and
   const auto dir = std::filesystem::temp_directory_path() / ("shearbox_twin_" + std::to_string(seed));
   std::filesystem::remove_all(dir);
   calibration::ParallelSimulator dem_sim(2);
-  shearbox::ProbeJournal journal(dem_sim, dir / "probes", cfg);
+  dem::io::ProbeJournal journal(dem_sim, dir / "probes", cfg);
   calibration::Simulator& sim = dem_sim;
   diagnosis::Options o;  // packings 107 ... 110: seed + 100, as `shearbox diagnose --packings 4`
   o.seeds = {cfg.box.seed + 100, cfg.box.seed + 101, cfg.box.seed + 102, cfg.box.seed + 103};

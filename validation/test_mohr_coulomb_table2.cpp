@@ -31,9 +31,9 @@ TEST_CASE("Mohr-Coulomb of the paper's Table 2 (docs/validation.md)", "[validati
   CHECK(soil60.friction_angle_se_deg > 0.0);
   // The numbers the command line prints beside ours are the same as the data files.
   for (int k = 0; k < 3; ++k) {
-    CHECK(N[k] == shearbox::paper::loads_N[k]);
-    CHECK(t["simulated_peak_N"][k] == shearbox::paper::simulated_peak_N[k]);
-    CHECK(t["measured_peak_N"][k] == shearbox::paper::measured_peak_N[k]);
+    CHECK(N[k] == dem::paper::loads_N[k]);
+    CHECK(t["simulated_peak_N"][k] == dem::paper::simulated_peak_N[k]);
+    CHECK(t["measured_peak_N"][k] == dem::paper::measured_peak_N[k]);
   }
 }
 

@@ -7,7 +7,7 @@ add_library(dem_verification
   catalogue/bond_cases.cpp
 )
 target_include_directories(dem_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dem_verification PUBLIC dem_model)
+target_link_libraries(dem_verification PUBLIC dem_rig)
 
 add_executable(verification_tests
   tests/main.cpp
@@ -21,10 +21,14 @@ add_executable(verification_tests
   tests/test_config_table.cpp
   tests/test_threads.cpp
   tests/test_extensions.cpp
-  ${PROJECT_SOURCE_DIR}/benchmarks/workloads.cpp
 )
 target_link_libraries(verification_tests PRIVATE dem_verification dem_io Catch2::Catch2)
+target_include_directories(verification_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(verification_tests PRIVATE SHEARBOX_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus")
 
 include(Catch)
 catch_discover_tests(verification_tests PROPERTIES LABELS verification)
+
+# The layers of model/CMakeLists.txt: no file includes a header of a higher layer.
+add_test(NAME layers.includes COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layers.includes PROPERTIES LABELS verification)

@@ -17,7 +17,7 @@
 #include "analysis/mohr_coulomb.hpp"
 #include "calibration/calibration.hpp"
 #include "commands/commands.hpp"
-#include "commands/journal.hpp"
+#include "io/probe_journal.hpp"
 #include "commands/run_folder.hpp"
 #include "io/measured_data.hpp"
 #include "io/shear_config.hpp"
@@ -101,8 +101,8 @@ int run_calibrate(CalibrateOptions o) {
     }
     cfg = dem::io::load_series(o.config, o.sets);
     const auto data = dem::io::read_measured(o.measured);
-    check_measured(data, cfg, o.measured);
-    m = to_measured(data);
+    dem::io::check_measured(data, cfg, o.measured);
+    m = dem::io::to_measured(data);
     if (o.packings < 1 || o.packings > 20)
       throw dem::io::ConfigError("--packings " + std::to_string(o.packings) + " is not allowed: 1 ... 20");
     if (o.fit != "least_squares" && o.fit != "one_load")
@@ -146,11 +146,11 @@ int run_calibrate(CalibrateOptions o) {
   std::signal(SIGINT, calibrate_request_stop);
   std::signal(SIGTERM, calibrate_request_stop);
   dem::calibration::ParallelSimulator dem_sim(cfg.threads, &calibrate_stop);
-  std::unique_ptr<ProbeJournal> journal;
+  std::unique_ptr<dem::io::ProbeJournal> journal;
   const fs::path out = folder ? folder->path() : fs::path();
   if (folder) {
     dem::io::write_atomic((out / "command.json").string(), options_json(o).dump(2) + "\n");
-    journal = std::make_unique<ProbeJournal>(dem_sim, out / "probes", cfg);
+    journal = std::make_unique<dem::io::ProbeJournal>(dem_sim, out / "probes", cfg);
   }
   dem::calibration::Simulator& sim = dem_sim;
   const auto& loads = m.normal_loads_N;

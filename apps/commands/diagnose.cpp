@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands/commands.hpp"
-#include "commands/journal.hpp"
+#include "io/probe_journal.hpp"
 #include "commands/run_folder.hpp"
 #include "io/toml_config.hpp"
 #include "diagnosis/diagnosis.hpp"
@@ -51,12 +51,12 @@ int run_diagnose(const DiagnoseOptions& o) {
       throw dem::io::ConfigError("--json " + o.json_out + ": the folder " + parent.string() + " does not exist");
     cfg = dem::io::load_series(o.config, o.sets);
     const auto train_data = dem::io::read_measured(o.measured);
-    check_measured(train_data, cfg, o.measured);
-    train = to_measured(train_data);
+    dem::io::check_measured(train_data, cfg, o.measured);
+    train = dem::io::to_measured(train_data);
     if (!o.check.empty()) {
       const auto check_data = dem::io::read_measured(o.check);
-      check_measured(check_data, cfg, o.check);
-      check = to_measured(check_data);
+      dem::io::check_measured(check_data, cfg, o.check);
+      check = dem::io::to_measured(check_data);
     }
     if (o.packings < 2 || o.packings > 20)
       throw dem::io::ConfigError("--packings " + std::to_string(o.packings) + " is not allowed: 2 ... 20");
@@ -88,7 +88,7 @@ int run_diagnose(const DiagnoseOptions& o) {
   std::signal(SIGINT, diagnose_request_stop);
   std::signal(SIGTERM, diagnose_request_stop);
   dem::calibration::ParallelSimulator dem_sim(cfg.threads, &diagnose_stop);
-  ProbeJournal journal(dem_sim, work / "probes", cfg);
+  dem::io::ProbeJournal journal(dem_sim, work / "probes", cfg);
   dem::calibration::Simulator& sim = dem_sim;
   dem::diagnosis::Result r;
   try {

@@ -102,12 +102,17 @@ void plot(const fs::path& dir, const std::vector<double>& loads, const dem::anal
   g << "\nset output 'mohr_coulomb.png'\nset xlabel 'normal load [N]'\n"
     << "set ylabel 'peak shear force [N]'\nset title 'Mohr-Coulomb lines (cf. the paper, Fig. 5)'\nset xrange [0:700]\n"
     << "set yrange [0:*]\n$paper << EOD\n";
-  for (std::size_t k = 0; k < 3; ++k)
-    g << paper::loads_N[k] << "," << paper::simulated_peak_N[k] << "," << paper::measured_peak_N[k] << "\n";
+  for (std::size_t k = 0; k < dem::paper::loads_N.size(); ++k)
+    g << dem::paper::loads_N[k] << "," << dem::paper::simulated_peak_N[k] << "," << dem::paper::measured_peak_N[k] << "\n";
   g << "EOD\n";
-  g << "plot " << mc.intercept_N << " + " << mc.slope << "*x lw 2 title 'ours', "
-    << "108.03 + 0.30683*x lw 2 dt 2 title 'paper model (OLS of Table 2)', "
-    << "103.42 + 0.32878*x lw 2 dt 3 title 'measurement (OLS of Table 2)', "
+  const std::vector<double> paper_loads(dem::paper::loads_N.begin(), dem::paper::loads_N.end());
+  const auto paper_model = dem::analysis::fit_mohr_coulomb(
+      paper_loads, {dem::paper::simulated_peak_N.begin(), dem::paper::simulated_peak_N.end()}, 1.0);  // intercept and slope do not depend on the area
+  const auto paper_soil = dem::analysis::fit_mohr_coulomb(
+      paper_loads, {dem::paper::measured_peak_N.begin(), dem::paper::measured_peak_N.end()}, 1.0);  // intercept and slope do not depend on the area
+  g << "plot " << mc.intercept_N << " + " << mc.slope << "*x lw 2 title 'ours', " << paper_model.intercept_N << " + "
+    << paper_model.slope << "*x lw 2 dt 2 title 'paper model (OLS of Table 2)', " << paper_soil.intercept_N << " + "
+    << paper_soil.slope << "*x lw 2 dt 3 title 'measurement (OLS of Table 2)', "
     << "$paper using 1:2 with points pt 7 title 'paper model peaks', $paper using 1:3 with points pt 5 title 'measured peaks', "
     << "'peaks.csv' skip 1 using 1:2 with points pt 9 ps 1.5 title 'our peaks'\n";
   const fs::path script = dir / "plots.gp";
@@ -491,24 +496,24 @@ int run_series(const SeriesOptions& o) {
   std::printf("%8s %12s %12s %16s %12s %12s\n", "N [N]", "paper sim", "measured", "ours", "vs sim", "vs meas");
   for (int l = 0; l < nload; ++l) {
     int ref = -1;
-    for (int k = 0; k < 3; ++k)
-      if (paper::loads_N[k] == cfg.normal_loads[l]) ref = k;
+    for (std::size_t k = 0; k < dem::paper::loads_N.size(); ++k)
+      if (dem::paper::loads_N[k] == cfg.normal_loads[l]) ref = static_cast<int>(k);
     if (ref < 0) {
       std::printf("%8g %12s %12s %10.2f+-%-5.2f\n", cfg.normal_loads[l], "-", "-", peak_mean[l], sdev(peaks[l]));
       continue;
     }
-    std::printf("%8g %12.2f %12.2f %10.2f+-%-5.2f %11.1f%% %11.1f%%\n", cfg.normal_loads[l], paper::simulated_peak_N[ref],
-                paper::measured_peak_N[ref], peak_mean[l], sdev(peaks[l]),
-                100.0 * (peak_mean[l] / paper::simulated_peak_N[ref] - 1.0),
-                100.0 * (peak_mean[l] / paper::measured_peak_N[ref] - 1.0));
+    std::printf("%8g %12.2f %12.2f %10.2f+-%-5.2f %11.1f%% %11.1f%%\n", cfg.normal_loads[l], dem::paper::simulated_peak_N[ref],
+                dem::paper::measured_peak_N[ref], peak_mean[l], sdev(peaks[l]),
+                100.0 * (peak_mean[l] / dem::paper::simulated_peak_N[ref] - 1.0),
+                100.0 * (peak_mean[l] / dem::paper::measured_peak_N[ref] - 1.0));
   }
   if (nload >= 2) {
     std::printf("\nTable 3: Mohr-Coulomb (area %.4e m^2, %s box)\n", area, cfg.area == "d60" ? "60 mm" : cfg.area == "box" ? "rig's" : "64 mm");
     std::printf("%-22s %12s %12s %12s\n", "", "paper sim", "measured", "ours");
-    std::printf("%-22s %12.4g %12.4g %12.4g   (R^2 %.3f)\n", "cohesion [Pa]", paper::simulated_cohesion_Pa,
-                paper::measured_cohesion_Pa, mc.cohesion_Pa, mc.r_squared);
-    std::printf("%-22s %12.2f %12.2f %12.2f\n", "friction angle [deg]", paper::simulated_phi_deg,
-                paper::measured_phi_deg, mc.friction_angle_deg);
+    std::printf("%-22s %12.4g %12.4g %12.4g   (R^2 %.3f)\n", "cohesion [Pa]", dem::paper::simulated_cohesion_Pa,
+                dem::paper::measured_cohesion_Pa, mc.cohesion_Pa, mc.r_squared);
+    std::printf("%-22s %12.2f %12.2f %12.2f\n", "friction angle [deg]", dem::paper::simulated_phi_deg,
+                dem::paper::measured_phi_deg, mc.friction_angle_deg);
     std::printf("(the paper's cohesions follow from its Table 2 only with a 60 mm box; see README)\n");
   }
   plot(dir, cfg.normal_loads, mc);

@@ -21,7 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "../workloads.hpp"
+#include "experiments/workloads.hpp"
 #include "integrate/system.hpp"
 
 namespace {
@@ -155,8 +155,8 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "export") {
       const std::size_t n = std::stoul(argv[3]);
-      if (rig) write_data(bench::shear_box_sample(false).system, argv[4], true);
-      else write_data(bench::dense_packing(n), argv[4], false);
+      if (rig) write_data(dem::workloads::shear_box_sample(false).system, argv[4], true);
+      else write_data(dem::workloads::dense_packing(n), argv[4], false);
       return 0;
     }
     if (cmd != "run") return usage();

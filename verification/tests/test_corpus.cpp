@@ -11,7 +11,7 @@
 #include <map>
 #include <sstream>
 
-#include "../fuzz/input_entries.hpp"
+#include "fuzz/input_entries.hpp"
 
 namespace fs = std::filesystem;
 

@@ -6,7 +6,7 @@
 
 #include <cstring>
 
-#include "../../benchmarks/workloads.hpp"
+#include "experiments/workloads.hpp"
 
 namespace {
 bool same_bits(const std::vector<dem::Vec3>& a, const std::vector<dem::Vec3>& b) {
@@ -17,10 +17,10 @@ bool same_bits(const std::vector<dem::Vec3>& a, const std::vector<dem::Vec3>& b)
 TEST_CASE("dense packing: one and two threads give the same bits", "[verification]") {
   const int before = omp_get_max_threads();
   omp_set_num_threads(1);
-  dem::System one = bench::dense_packing(27000);
+  dem::System one = dem::workloads::dense_packing(27000);
   one.run(200);
   omp_set_num_threads(2);
-  dem::System two = bench::dense_packing(27000);
+  dem::System two = dem::workloads::dense_packing(27000);
   two.run(200);
   omp_set_num_threads(before);
   REQUIRE(one.contact_count() > 2 * 27000);  // dense: about three contacts per sphere

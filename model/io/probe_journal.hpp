@@ -1,6 +1,7 @@
 #pragma once
-// Shared by the commands that run many shear tests (calibrate, diagnose, synth): the probe journal
-// that makes them resumable, and the conversion of a measured-data file to the calibration's form.
+// Shared by the commands that run many shear tests (calibrate, diagnose): the probe journal that makes
+// them resumable, the checks of measured data against the rig, and the conversion of a measured-data
+// file to the calibration's form.
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -15,7 +16,7 @@
 #include "io/shear_config.hpp"
 #include "io/toml_config.hpp"
 
-namespace shearbox {
+namespace dem::io {
 
 // The probe journal: every finished shear test of the calibration is kept in DIR/probes/ under the
 // hash of its full configuration and load (the text is stored too and compared on reuse), as soon as
@@ -24,7 +25,7 @@ namespace shearbox {
 // ends with the same numbers; a killed run loses only the tests that were running.
 class ProbeJournal {
  public:
-  ProbeJournal(dem::calibration::ParallelSimulator& sim, std::filesystem::path dir, dem::io::SeriesConfig base)
+  ProbeJournal(dem::calibration::ParallelSimulator& sim, std::filesystem::path dir, SeriesConfig base)
       : sim_(sim), dir_(std::move(dir)), base_(std::move(base)) {
     std::filesystem::create_directories(dir_);
     sim_.set_store({[this](const dem::ShearBoxConfig& c, double load, dem::calibration::Curve& curve) {
@@ -41,11 +42,11 @@ class ProbeJournal {
 
  private:
   std::string key(const dem::ShearBoxConfig& c, double load) const {
-    dem::io::SeriesConfig s = base_;
+    SeriesConfig s = base_;
     s.box = c;
     std::ostringstream o;
     o.precision(17);
-    o << dem::io::to_toml(s) << "\n# load " << load << "\n";
+    o << to_toml(s) << "\n# load " << load << "\n";
     return o.str();
   }
   std::filesystem::path file(const std::string& k) const {
@@ -86,28 +87,28 @@ class ProbeJournal {
       if (dz) o << ',' << c.dilation_m[n];
       o << '\n';
     }
-    dem::io::write_atomic(file(k).string(), o.str());
+    write_atomic(file(k).string(), o.str());
   }
   dem::calibration::ParallelSimulator& sim_;
   std::filesystem::path dir_;
-  dem::io::SeriesConfig base_;
+  SeriesConfig base_;
 };
 
 // Checks measured data against the rig before any simulation (ConfigError naming the file): every load
 // within what the rig's disk can apply, and displacements in metres (a direct shear test moves at most
 // a few centimetres, so a curve beyond 0.1 m was written in millimetres).
-inline void check_measured(const dem::io::MeasuredData& d, const dem::io::SeriesConfig& cfg, const std::string& file) {
-  dem::io::check_loads(cfg, d.normal_loads_N, file + ": normal_load_N");
+inline void check_measured(const MeasuredData& d, const SeriesConfig& cfg, const std::string& file) {
+  check_loads(cfg, d.normal_loads_N, file + ": normal_load_N");
   for (const auto& c : d.curves)
     for (double x : c.displacement_m)
       if (x > 0.1)
-        throw dem::io::ConfigError(file + ": the curve at " + dem::io::format_number(c.normal_load_N) +
-                                   " N reaches displacement_m = " + dem::io::format_number(x) +
+        throw ConfigError(file + ": the curve at " + format_number(c.normal_load_N) +
+                                   " N reaches displacement_m = " + format_number(x) +
                                    "; displacements are in metres and a direct shear test moves at most a few "
                                    "centimetres: is the file in millimetres?");
 }
 
-inline dem::calibration::Measured to_measured(const dem::io::MeasuredData& d) {
+inline dem::calibration::Measured to_measured(const MeasuredData& d) {
   dem::calibration::Measured m;
   m.normal_loads_N = d.normal_loads_N;
   m.peak_shear_force_N = d.peak_shear_force_N;
@@ -115,4 +116,4 @@ inline dem::calibration::Measured to_measured(const dem::io::MeasuredData& d) {
   return m;
 }
 
-}  // namespace shearbox
+}  // namespace dem::io

@@ -1,10 +1,10 @@
-#include "workloads.hpp"
+#include "experiments/workloads.hpp"
 
 #include <cmath>
 #include <map>
 #include <random>
 
-namespace bench {
+namespace dem::workloads {
 
 const dem::Sample& shear_box_sample(bool bonded) {
   static std::map<bool, dem::Sample> cache;
@@ -54,4 +54,4 @@ dem::System dense_packing(std::size_t n) {
   return s;
 }
 
-}  // namespace bench
+}  // namespace dem::workloads
