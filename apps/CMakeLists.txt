@@ -131,3 +131,9 @@ add_test(NAME cli.configuration_reference_up_to_date
   COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -DDOC=${PROJECT_SOURCE_DIR}/docs/configuration.md
           -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/reference_up_to_date.cmake)
 set_tests_properties(cli.configuration_reference_up_to_date PROPERTIES LABELS verification)
+# The verification table in docs/ is the catalogue's own output (label docs: the sanitizer build,
+# whose round-off may differ in the last digits, does not run it).
+add_test(NAME docs.verification_table_up_to_date
+  COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -DDOC=${PROJECT_SOURCE_DIR}/docs/verification.md
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/verification_table_up_to_date.cmake)
+set_tests_properties(docs.verification_table_up_to_date PROPERTIES LABELS docs)
