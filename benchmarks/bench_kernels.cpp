@@ -16,7 +16,7 @@ void BM_ContactLaw(benchmark::State& state) {
   // 4096 random contact states of the paper's material, evaluated in a loop.
   dem::MaterialTable t;
   const int m = t.add({"soil", 2.0 * 2.88e6 * 1.3, 0.3, 1800.0});
-  t.set_interaction(m, m, {0.5, 0.6});
+  t.set_pair_material(m, m, {0.5, 0.6});
   t.finalise();
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

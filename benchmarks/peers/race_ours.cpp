@@ -87,8 +87,8 @@ dem::System read_data(const std::string& path, bool rig) {
   dem::System s;
   const int soil = s.materials.add({"soil", young, poisson, density});
   const int wall = s.materials.add({"wall", young, poisson, density});
-  s.materials.set_interaction(soil, soil, {restitution, mu_particle});
-  s.materials.set_interaction(soil, wall, {restitution, mu_wall});
+  s.materials.set_pair_material(soil, soil, {restitution, mu_particle});
+  s.materials.set_pair_material(soil, wall, {restitution, mu_wall});
   std::string line;
   std::size_t n = 0;
   while (std::getline(in, line) && line.rfind("Atoms", 0) != 0)

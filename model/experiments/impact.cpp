@@ -75,7 +75,7 @@ ImpactResult run_impact(const ImpactSetup& s) {
   sys.law = *make_law(s.law, s.tensile);
   const int m1 = sys.materials.add(material_of(s.body1, "body1"));
   const int m2 = s.wall ? m1 : sys.materials.add(material_of(s.body2, "body2"));
-  sys.materials.set_interaction(m1, m2, {s.restitution, s.friction});
+  sys.materials.set_pair_material(m1, m2, {s.restitution, s.friction});
   sys.particles.add(s.body1.position, s.body1.radius, s.body1.density, m1, s.body1.velocity, s.body1.spin);
   if (s.wall) {
     sys.walls.push_back(make_plane("plane", Vec3::Zero(), Vec3::UnitZ(), m1));

@@ -174,8 +174,8 @@ Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop) {
   const Material settle_soil = settling_material(c);
   const int soil = s.materials.add(settle_soil);
   const int steel = s.materials.add(wall_material(settle_soil));
-  s.materials.set_interaction(soil, soil, {c.restitution, c.friction_particle});
-  s.materials.set_interaction(soil, steel, {c.restitution, c.friction_wall});
+  s.materials.set_pair_material(soil, soil, {c.restitution, c.friction_particle});
+  s.materials.set_pair_material(soil, steel, {c.restitution, c.friction_wall});
 
   const double Rb = c.box_radius, h = c.ring_height;
   s.walls.resize(rig::count);

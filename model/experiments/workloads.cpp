@@ -20,7 +20,7 @@ const dem::Sample& shear_box_sample(bool bonded) {
 dem::System dense_packing(std::size_t n) {
   dem::System s;
   const int m = s.materials.add({"soil", 2.0 * 2.88e6 * 1.3, 0.3, 1800.0});
-  s.materials.set_interaction(m, m, {0.5, 0.6});
+  s.materials.set_pair_material(m, m, {0.5, 0.6});
   const auto side = static_cast<std::size_t>(std::ceil(std::cbrt(static_cast<double>(n))));
   // A simple cubic lattice of spacing a, spheres a little larger than a/2, in a closed box of six
   // planes that each overlap the outer spheres by 2 um: every lattice neighbour and every outer sphere

@@ -127,7 +127,7 @@ struct StateCodec {
       w.pod(m.density);
     }
     for (int a = 0; a < nm; ++a)
-      for (int b = 0; b < nm; ++b) w.pod(s.materials.interaction(a, b));
+      for (int b = 0; b < nm; ++b) w.pod(s.materials.pair_material(a, b));
     const Particles& p = s.particles;
     for (const auto* v : {&p.x, &p.v, &p.w, &p.f, &p.t, &p.f_ext, &p.t_ext}) w.vec(*v);
     for (const auto* v : {&p.radius, &p.contact_radius, &p.mass, &p.inv_mass, &p.inv_inertia}) w.vec(*v);
@@ -206,8 +206,8 @@ struct StateCodec {
     }
     for (int a = 0; a < nm; ++a)
       for (int b = 0; b < nm; ++b) {
-        const auto in = r.pod<Interaction>();
-        if (b >= a) s.materials.set_interaction(a, b, in);
+        const auto in = r.pod<PairMaterial>();
+        if (b >= a) s.materials.set_pair_material(a, b, in);
       }
     s.materials.finalise();
     Particles& p = s.particles;

@@ -35,19 +35,19 @@ PairParams PairParams::make(double Estar, double Gstar, double beta, double mu, 
 
 int MaterialTable::add(const Material& m) {
   const int old = n_;
-  std::vector<Interaction> grown((old + 1) * (old + 1));
+  std::vector<PairMaterial> grown((old + 1) * (old + 1));
   for (int a = 0; a < old; ++a)
-    for (int b = 0; b < old; ++b) grown[a * (old + 1) + b] = interactions_[a * old + b];
-  interactions_ = std::move(grown);
+    for (int b = 0; b < old; ++b) grown[a * (old + 1) + b] = pair_materials_[a * old + b];
+  pair_materials_ = std::move(grown);
   materials_.push_back(m);
   n_ = old + 1;
   return old;
 }
 
-void MaterialTable::set_interaction(int a, int b, const Interaction& in) {
+void MaterialTable::set_pair_material(int a, int b, const PairMaterial& in) {
   if (a < 0 || b < 0 || a >= n_ || b >= n_) throw std::out_of_range("material index");
-  interactions_[a * n_ + b] = in;
-  interactions_[b * n_ + a] = in;
+  pair_materials_[a * n_ + b] = in;
+  pair_materials_[b * n_ + a] = in;
 }
 
 void MaterialTable::set_material(int i, const Material& m) { materials_.at(i) = m; }
@@ -57,7 +57,7 @@ void MaterialTable::finalise() {
   wall_pairs_.assign(n_ * n_, {});
   for (int a = 0; a < n_; ++a)
     for (int b = 0; b < n_; ++b) {
-      const Interaction& in = interactions_[a * n_ + b];
+      const PairMaterial& in = pair_materials_[a * n_ + b];
       const double beta = damping_ratio(in.restitution);
       pairs_[a * n_ + b] = PairParams::make(mixed_young(materials_[a], materials_[b]),
                                             mixed_shear(materials_[a], materials_[b]), beta, in.friction, in.restitution);

@@ -13,8 +13,9 @@ struct Material {
   double shear_modulus() const { return young_modulus / (2.0 * (1.0 + poisson_ratio)); }
 };
 
-// Interaction properties of a pair of materials (sphere-sphere, or sphere-wall).
-struct Interaction {
+// What a pair of materials brings to their contacts (sphere-sphere, or sphere-wall): the pair material,
+// set once per pair; the per-contact state is ContactHistory.
+struct PairMaterial {
   double restitution = 0.5;  // e in (0, 1]
   double friction = 0.5;     // Coulomb coefficient mu_s >= 0
   double rolling_friction = 0.0;  // reserved for the rolling-resistance extension (0 = off)
@@ -46,24 +47,24 @@ double damping_ratio(double restitution);
 double rayleigh_time(const Material& m, double radius);
 
 // Per-material-pair tables. Particles and walls both name a material index; a wall contact uses the
-// rigid-wall mixing of the particle's material and the interaction of the (particle, wall) pair.
+// rigid-wall mixing of the particle's material and the pair material of the (particle, wall) pair.
 class MaterialTable {
  public:
   int add(const Material& m);  // returns the index
   void set_material(int i, const Material& m);  // replace one (finalise again before the force loop)
-  void set_interaction(int a, int b, const Interaction& in);  // symmetric
+  void set_pair_material(int a, int b, const PairMaterial& in);  // symmetric
   const Material& material(int i) const { return materials_.at(i); }
   int size() const { return static_cast<int>(materials_.size()); }
 
-  // Mix all pairs; call after the last add/set_interaction and before the force loop.
+  // Mix all pairs; call after the last add/set_pair_material and before the force loop.
   void finalise();
   const PairParams& pair(int a, int b) const { return pairs_[a * n_ + b]; }
   const PairParams& wall_pair(int particle_mat, int wall_mat) const { return wall_pairs_[particle_mat * n_ + wall_mat]; }
-  const Interaction& interaction(int a, int b) const { return interactions_[a * n_ + b]; }
+  const PairMaterial& pair_material(int a, int b) const { return pair_materials_[a * n_ + b]; }
 
  private:
   std::vector<Material> materials_;
-  std::vector<Interaction> interactions_;  // n x n, grown on add
+  std::vector<PairMaterial> pair_materials_;  // n x n, grown on add
   std::vector<PairParams> pairs_, wall_pairs_;
   int n_ = 0;
 };

@@ -70,7 +70,7 @@ std::vector<CaseResult> hertz_static(const AnyLaw& law) {
   Material a{"a", 7.0e10, 0.3, 2700}, b{"b", 2.0e11, 0.25, 7800};
   MaterialTable t;
   const int ia = t.add(a), ib = t.add(b);
-  t.set_interaction(ia, ib, {0.5, 0.4});
+  t.set_pair_material(ia, ib, {0.5, 0.4});
   t.finalise();
   const PairParams& p = t.pair(ia, ib);
   ContactState s;

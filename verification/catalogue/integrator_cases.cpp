@@ -38,7 +38,7 @@ std::vector<CaseResult> sliding_to_rolling(const AnyLaw& law) {
   s.law = law;
   const Material mat = al_alloy();
   const int m = s.materials.add(mat);
-  s.materials.set_interaction(m, m, {0.5, mu});
+  s.materials.set_pair_material(m, m, {0.5, mu});
   // Start at the static overlap m g = 4/3 E* sqrt(R) d^{3/2}, so there is no bounce to wait out.
   const double mass = mat.density * 4.0 / 3.0 * pi * R * R * R;
   const double d = std::pow(mass * g / (4.0 / 3.0 * wall_young(mat) * std::sqrt(R)), 2.0 / 3.0);

@@ -19,7 +19,7 @@ System cloud(const AnyLaw& law, std::size_t n, unsigned seed) {
   System s;
   s.law = law;
   const int m = s.materials.add({"rubbery", 1.0e7, 0.3, 1500.0});
-  s.materials.set_interaction(m, m, {0.7, 0.4});
+  s.materials.set_pair_material(m, m, {0.7, 0.4});
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double rmin = 0.002, rmax = 0.0045;
@@ -125,7 +125,7 @@ System pair_system(const AnyLaw& law, bool swapped, const Mat3& Q) {
   s.law = law;
   const int ma = s.materials.add({"a", 7.0e10, 0.3, 2700.0});
   const int mb = s.materials.add({"b", 2.0e11, 0.25, 7800.0});
-  s.materials.set_interaction(ma, mb, {0.6, 0.3});
+  s.materials.set_pair_material(ma, mb, {0.6, 0.3});
   struct B {
     Vec3 x, v, w;
     double r, rho;
@@ -196,8 +196,8 @@ std::vector<CaseResult> wall_limit(const AnyLaw& law) {
     s.law = law;
     const int m = s.materials.add({"a", 7.0e10, 0.3, 2700.0});
     const int h = s.materials.add({"huge", 7.0e30, 0.3, 2.7e23});
-    s.materials.set_interaction(m, m, {0.5, 0.3});
-    s.materials.set_interaction(m, h, {0.5, 0.3});
+    s.materials.set_pair_material(m, m, {0.5, 0.3});
+    s.materials.set_pair_material(m, h, {0.5, 0.3});
     const double R = 0.01, big = 1e4;
     s.particles.add(Vec3(0, 0, R - 1e-5), R, 2700.0, m, Vec3(0.05, 0.02, -0.01), Vec3(1, 2, -3));
     if (wall) {

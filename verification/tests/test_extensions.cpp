@@ -18,7 +18,7 @@ namespace {
 System spinning_pair(double mu_r, const Vec3& w0) {
   System s;
   const int m = s.materials.add({"a", 1e7, 0.3, 2000.0});
-  s.materials.set_interaction(m, m, {0.5, 0.0});  // frictionless: only the rolling torque acts
+  s.materials.set_pair_material(m, m, {0.5, 0.0});  // frictionless: only the rolling torque acts
   const double r = 0.005, R = 0.05, Rstar = r * R / (r + R);
   const double mass = 2000.0 * 4.0 / 3.0 * pi * r * r * r;
   const double Estar = 1e7 / (2.0 * (1.0 - 0.3 * 0.3));

@@ -79,7 +79,7 @@ TEST_CASE("energy audit: a rigid wall that hits a resting sphere elastically giv
   // did the work 1/2 m (2v)^2 = 2 m v^2 and the audit's balance E - W stays at its start value.
   System s;
   const int m = s.materials.add({"a", 1e7, 0.3, 2000.0});
-  s.materials.set_interaction(m, m, {1.0, 0.0});
+  s.materials.set_pair_material(m, m, {1.0, 0.0});
   const double R = 0.005, v = 0.2, mass = 2000.0 * 4.0 / 3.0 * pi * R * R * R;
   s.particles.add(Vec3(0, 0, 0.0051), R, 2000.0, m);
   s.walls.push_back(make_plane("piston", Vec3::Zero(), Vec3::UnitZ(), m));

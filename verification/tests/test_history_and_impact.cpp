@@ -17,7 +17,7 @@ System grazing_pair(const AnyLaw& law, double skin) {
   System s;
   s.law = law;
   const int m = s.materials.add({"a", 1e8, 0.3, 2000.0});
-  s.materials.set_interaction(m, m, {0.5, 0.8});
+  s.materials.set_pair_material(m, m, {0.5, 0.8});
   s.particles.add(Vec3(0, 0, 0), 0.01, 2000.0, m);
   s.particles.add(Vec3(0.0, 0.0, 0.0199), 0.01, 2000.0, m, Vec3(0.2, 0.05, -0.01), Vec3(3, -2, 1));
   s.particles.motion[0] = Motion::fixed;

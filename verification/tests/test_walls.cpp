@@ -59,7 +59,7 @@ TEST_CASE("inner cylinder: lateral surface and its rims", "[verification]") {
 TEST_CASE("a moving wall drags a resting sphere through friction", "[verification]") {
   System s;
   const int m = s.materials.add({"a", 1e7, 0.3, 2000.0});
-  s.materials.set_interaction(m, m, {0.5, 0.5});
+  s.materials.set_pair_material(m, m, {0.5, 0.5});
   const double R = 0.005, mass = 2000.0 * 4.0 / 3.0 * pi * R * R * R;
   const double d = std::pow(mass * 9.81 / (4.0 / 3.0 * wall_young(s.materials.material(m)) * std::sqrt(R)), 2.0 / 3.0);
   s.particles.add(Vec3(0, 0, R - d), R, 2000.0, m);
@@ -81,7 +81,7 @@ TEST_CASE("a sphere on the seam of two stacked rings is one contact, not two", "
   auto radial_force = [](bool split, double merge_deg) {
     System s;
     const int m = s.materials.add({"a", 1e7, 0.3, 2000.0});
-    s.materials.set_interaction(m, m, {0.5, 0.5});
+    s.materials.set_pair_material(m, m, {0.5, 0.5});
     if (split) {
       s.walls.push_back(make_cylinder("lower", Vec3::Zero(), Vec3::UnitZ(), 0.032, 0.0127, m));
       s.walls.push_back(make_cylinder("upper", Vec3(0, 0, 0.0127), Vec3::UnitZ(), 0.032, 0.0127, m));
