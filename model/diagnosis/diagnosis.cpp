@@ -13,7 +13,7 @@ namespace dem::diagnosis {
 using calibration::Curve;
 using calibration::Measured;
 
-std::vector<Effect> catalogue() {
+std::vector<Effect> effects() {
   return {{"machine_compliance", "N/m", 5e3, 2e6, false},
           {"seating_offset", "m", 2e-5, 2e-3, false},
           {"rolling_resistance", "-", 0.0, 0.0, true},  // range: Options::dem_grid
@@ -318,7 +318,7 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
   };
 
   const double X0 = scaled(f0, all_loads);
-  for (const auto& e : catalogue()) {
+  for (const auto& e : effects()) {
     const Scan s = fit(e, all_loads);
     Candidate c{e.name, s.x_best, s.lo, s.hi, s.best - X0 + std::log(r.n_eff)};
     r.candidates.push_back(c);
@@ -383,7 +383,7 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
   double sb = 0.0, sa = 0.0;
   std::size_t nb = 0, na = 0;
   const Effect* named = nullptr;
-  static const auto cat = catalogue();
+  static const auto cat = effects();
   for (const auto& e : cat)
     if (e.name == r.effect) named = &e;
   if (held_out) {

@@ -32,7 +32,8 @@ struct Effect {
   double lo = 0.0, hi = 0.0;  // search range of the parameter
   bool needs_dem = false;     // rolling_resistance changes the contacts: new DEM runs per value
 };
-std::vector<Effect> catalogue();
+// The effect catalogue the diagnosis chooses from (not the verification catalogue of checks).
+std::vector<Effect> effects();
 // Sets the effect's parameter on a configuration (std::invalid_argument for an unknown name).
 void set_effect(ShearBoxConfig& c, const std::string& name, double value);
 

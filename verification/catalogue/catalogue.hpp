@@ -41,7 +41,7 @@ struct Group {
 };
 
 // Groups in the order they are reported.
-const std::vector<Group>& catalogue();
+const std::vector<Group>& catalogue();  // the verification catalogue: every group of checks
 const Group& group(const std::string& name);
 
 // Group factories, one per file.
