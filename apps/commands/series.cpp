@@ -15,7 +15,6 @@
 #include <mutex>
 #include <optional>
 #include <sstream>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -23,6 +22,7 @@
 #include "commands/commands.hpp"
 #include "experiments/shear_box.hpp"
 #include "commands/run_folder.hpp"
+#include "core/parallel.hpp"
 #include "io/parameters.hpp"
 #include "io/shear_config.hpp"
 #include "io/toml_config.hpp"
@@ -240,27 +240,26 @@ int run_series(const SeriesOptions& o) {
   std::vector<std::string> errors;
   std::atomic<bool> interrupted{false};
   std::atomic<int> workers_seen{0}, team_seen{0};  // what the shear tests ran on (summary.json "threads")
+  // Every job runs to its end (one failing test does not stop the others); a stop request or an error
+  // is reported after all of them.
   auto pool = [&](int jobs, const std::function<void(int)>& job) {
-    std::atomic<int> next{0};
-    std::vector<std::thread> th;
-    const int workers = std::max(1, std::min(threads, jobs));
-    for (int w = 0; w < workers; ++w)
-      th.emplace_back([&, workers] {
-        omp_set_num_threads(1);
-        workers_seen = std::max(workers_seen.load(), workers);
-        team_seen = std::max(team_seen.load(), omp_get_max_threads());
-        for (int k = next++; k < jobs; k = next++) {
-          try {
-            job(k);
-          } catch (const dem::Interrupted&) {
-            interrupted = true;
-          } catch (const std::exception& e) {
-            std::lock_guard<std::mutex> l(print);
-            errors.push_back(e.what());
-          }
-        }
-      });
-    for (auto& t : th) t.join();
+    workers_seen = std::max(workers_seen.load(), std::max(1, std::min(threads, jobs)));
+    const auto failures = dem::run_jobs(threads, static_cast<std::size_t>(jobs), [&](std::size_t k) {
+      team_seen = std::max(team_seen.load(), omp_get_max_threads());
+      job(static_cast<int>(k));
+    });
+    for (const auto& e : failures) {
+      if (!e) continue;
+      try {
+        std::rethrow_exception(e);
+      } catch (const dem::Interrupted&) {
+        interrupted = true;
+      } catch (const std::exception& err) {
+        errors.push_back(err.what());
+      } catch (...) {
+        errors.push_back("a test failed with an unknown error");
+      }
+    }
   };
   auto stopped = [&] {
     if (!errors.empty()) {

@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "analysis/mohr_coulomb.hpp"
+#include "core/parallel.hpp"
 #include "experiments/load_train.hpp"
 
 namespace dem::calibration {
@@ -30,25 +31,10 @@ std::string num(double v) {
 }
 double mean(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size()); }
 
-// Runs job(k) for k in [0, n) on up to `threads` threads, one OpenMP thread each; rethrows the first error.
+// Runs the jobs on the project's thread pool; rethrows the first error (no job starts after it).
 void pool(int threads, std::size_t n, const std::function<void(std::size_t)>& job) {
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
-  std::atomic<bool> failed{false};
-  std::vector<std::thread> th;
-  for (int w = 0; w < std::max(1, std::min<int>(threads, static_cast<int>(n))); ++w)
-    th.emplace_back([&] {
-      omp_set_num_threads(1);
-      for (std::size_t k = next++; k < n && !failed; k = next++) {
-        try {
-          job(k);
-        } catch (...) {
-          if (!failed.exchange(true)) error = std::current_exception();
-        }
-      }
-    });
-  for (auto& t : th) t.join();
-  if (error) std::rethrow_exception(error);
+  for (const auto& e : run_jobs(threads, n, job, true))
+    if (e) std::rethrow_exception(e);
 }
 
 // 1-D bracketing root of f on [a, b] with GSL's Brent solver; f must change sign.

@@ -5,7 +5,13 @@
 // lowers the threshold to 1 so that every loop is split.
 #include <omp.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cstddef>
+#include <exception>
+#include <functional>
+#include <thread>
+#include <vector>
 
 namespace dem {
 inline std::size_t& parallel_threshold() {
@@ -15,5 +21,32 @@ inline std::size_t& parallel_threshold() {
 // With one thread available there is nothing to split: the loop runs without entering OpenMP at all.
 inline bool parallel_worthwhile(std::size_t iterations) {
   return iterations >= parallel_threshold() && omp_get_max_threads() > 1;
+}
+
+// The one thread pool of the project: runs job(k) for k in [0, n) on up to `threads` threads, each
+// job on one thread (no OpenMP team of its own: teams of concurrent jobs spin against each other on a
+// loaded machine), and returns the exception of every job that threw (empty where it did not). With
+// stop_on_error, no job starts after the first failure. Results never depend on `threads`.
+inline std::vector<std::exception_ptr> run_jobs(int threads, std::size_t n, const std::function<void(std::size_t)>& job,
+                                                bool stop_on_error = false) {
+  std::vector<std::exception_ptr> errors(n);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::vector<std::thread> workers;
+  const int count = std::max(1, std::min<int>(threads, static_cast<int>(n)));
+  for (int w = 0; w < count; ++w)
+    workers.emplace_back([&] {
+      omp_set_num_threads(1);
+      for (std::size_t k = next++; k < n && !(stop_on_error && failed); k = next++) {
+        try {
+          job(k);
+        } catch (...) {
+          errors[k] = std::current_exception();
+          failed = true;
+        }
+      }
+    });
+  for (auto& t : workers) t.join();
+  return errors;
 }
 }  // namespace dem
