@@ -37,7 +37,7 @@ if(SHEARBOX_FUZZ)
   return()
 endif()
 
-include(cmake/paper_reference.cmake)
+include(cmake/generated_headers.cmake)
 add_subdirectory(model)
 add_subdirectory(verification)
 add_subdirectory(apps)

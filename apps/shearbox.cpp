@@ -7,10 +7,12 @@
 #include <CLI/CLI.hpp>
 
 #include "commands/commands.hpp"
+#include "version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"shearbox: bonded-sphere DEM of the soil direct shear test (Kotrocz & Kerenyi 2016)"};
   app.require_subcommand(0, 1);
+  app.set_version_flag("--version", std::string("shearbox ") + dem::build::version + " (commit " + dem::build::commit + ")");
   app.footer("Exit status: 0 done; 1 the computation or a write failed (a guard stopped a test, a disk was full: the\n"
              "message says which; results already written are kept); 2 refused before any work (a bad option, key,\n"
              "value or file, an output folder in use or not empty, a run beyond the size guard); 130 interrupted\n"

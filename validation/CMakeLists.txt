@@ -9,7 +9,7 @@ add_executable(validation_tests
   test_calibration_synthetic.cpp
   test_diagnosis_twin.cpp
 )
-target_link_libraries(validation_tests PRIVATE dem_io dem_paper_data Catch2::Catch2)
+target_link_libraries(validation_tests PRIVATE dem_io dem_generated Catch2::Catch2)
 target_compile_definitions(validation_tests PRIVATE SHEARBOX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 include(Catch)
 catch_discover_tests(validation_tests TEST_SPEC "[validation]~[synthetic]~[twin]" PROPERTIES LABELS validation)

@@ -22,6 +22,7 @@
 #include "io/measured_data.hpp"
 #include "io/shear_config.hpp"
 #include "io/toml_config.hpp"
+#include "version.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -247,7 +248,9 @@ int run_calibrate(CalibrateOptions o) {
                     {"relative_error", r.simulated_peak_N[l] / m.peak_shear_force_N[l] - 1.0}});
     }
     json summary = {
-        {"version", "0.1.0"},
+        {"version", dem::build::version},
+        {"commit", dem::build::commit},
+        {"law", cfg.box.law},
         {"loads", jl},
         {"mohr_coulomb", {{"cohesion_Pa", mc_sim.cohesion_Pa}, {"friction_angle_deg", mc_sim.friction_angle_deg},
                           {"r_squared", mc_sim.r_squared}, {"area_m2", mc_sim.area_m2}, {"intercept_N", mc_sim.intercept_N},

@@ -29,6 +29,7 @@
 #include "io/vtk.hpp"
 #include "io/state_codec.hpp"
 #include "paper_reference.hpp"
+#include "version.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -455,7 +456,22 @@ int run_series(const SeriesOptions& o) {
     peaks_csv << cfg.normal_loads[l] << ',' << peak_mean[l] << ',' << sdev(peaks[l]) << '\n';
   }
   json summary;
-  summary["version"] = "0.1.0";
+  summary["version"] = dem::build::version;
+  summary["commit"] = dem::build::commit;
+  summary["law"] = cfg.box.law;
+  summary["protocol"] = {{"dt_s", cfg.box.dt}, {"shear_speed_m_s", cfg.box.shear_speed},
+                         {"shear_distance_m", cfg.box.shear_distance}, {"record_interval_s", cfg.box.record_interval},
+                         {"bond_stage", cfg.box.bond_stage}, {"disk_moves_with_ring", cfg.box.disk_moves_with_ring}};
+  json warnings = json::array();
+  for (int s = 0; s < nseed; ++s)
+    if (!samples[s].report.settled)
+      warnings.push_back("sample seed " + std::to_string(cfg.box.seed + s) + " did not reach protocol.settle_speed (largest speed " +
+                         dem::io::format_number(samples[s].report.final_max_speed) + " m/s)");
+  for (const auto& l : loads)
+    if (!l["peaked_before_end"].get<bool>())
+      warnings.push_back("no peak before the end of the shear at " + dem::io::format_number(l["normal_load_N"].get<double>()) +
+                         " N: the peak is the force at the end");
+  summary["warnings"] = warnings;
   summary["loads"] = loads;
   summary["peak_definition"] = "maximum of the centred moving average of " + std::to_string(cfg.peak_window) +
                                " records of the shear force (raw maximum as peak_raw_N)";

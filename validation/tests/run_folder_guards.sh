@@ -91,4 +91,15 @@ t = json.load(open(sys.argv[1]))["threads"]
 sys.exit(0 if t == {"configured": 1, "tests_side_by_side_max": 1, "openmp_threads_per_test_max": 1} else str(t))
 PY
 echo "threads = 1: one thread in all"
+
+# 8. A run describes itself: version, commit, law, protocol, warnings in summary.json; --version.
+python3 - t1/summary.json "$("$bin" --version)" <<'PY' || fail "summary.json does not describe its run"
+import json, re, sys
+s = json.load(open(sys.argv[1]))
+assert re.fullmatch(r"\d+\.\d+\.\d+", s["version"]), s["version"]
+assert s["commit"] and s["commit"] in sys.argv[2], (s["commit"], sys.argv[2])
+assert s["law"] == "hertz_mindlin" and s["protocol"]["dt_s"] == 1e-5, (s["law"], s["protocol"])
+assert any("no peak before the end" in w for w in s["warnings"]), s["warnings"]
+PY
+echo "summary.json: version, commit, law, protocol, warnings"
 echo PASS

@@ -1,5 +1,5 @@
-# The paper's Tables 2 and 3 for the code, generated at configure time from data/kotrocz2016/ (the only
-# copy of the paper's numbers in the repository): target dem_paper_data, header paper_reference.hpp.
+# Generated headers (target dem_generated, folder generated/): the paper's Tables 2 and 3 for the code, generated at configure time from data/kotrocz2016/ (the only
+# copy of the paper's numbers in the repository): target dem_generated, header paper_reference.hpp.
 set(_dir ${PROJECT_SOURCE_DIR}/data/kotrocz2016)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_dir}/table2.csv ${_dir}/table3.csv)
 file(STRINGS ${_dir}/table2.csv _rows)
@@ -36,5 +36,12 @@ foreach(_row IN LISTS _rows3)
   endif()
 endforeach()
 configure_file(${PROJECT_SOURCE_DIR}/cmake/paper_reference.hpp.in ${CMAKE_BINARY_DIR}/generated/paper_reference.hpp @ONLY)
-add_library(dem_paper_data INTERFACE)
-target_include_directories(dem_paper_data INTERFACE ${CMAKE_BINARY_DIR}/generated)
+add_library(dem_generated INTERFACE)
+target_include_directories(dem_generated INTERFACE ${CMAKE_BINARY_DIR}/generated)
+
+# The version and git commit for the command line and every summary.json (cmake/version.cmake).
+add_custom_target(dem_version_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${CMAKE_BINARY_DIR}/generated/version.hpp -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/version.hpp)
+
