@@ -83,39 +83,68 @@ double sdev(const std::vector<double>& v) {
 }
 json finite(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
-void plot(const fs::path& dir, const std::vector<double>& loads, const dem::analysis::MohrCoulomb& mc) {
+// The figures (gnuplot, run inside the run folder): every packing's curve in the shear-force and
+// dilation figures (one colour per load); the Mohr-Coulomb figure with the mean peaks and their sd over
+// packings as error bars, c, phi and R^2 in the legend, and the fitted line only where a fit exists
+// (two loads or more); the paper's points and lines only on the paper's rig.
+void plot(const fs::path& dir, const dem::io::SeriesConfig& cfg, bool have_fit, const dem::analysis::MohrCoulomb& mc) {
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
     std::cerr << "shearbox: gnuplot not found; no PNG plots written\n";
     return;
   }
+  const auto& loads = cfg.normal_loads;
+  auto curves = [&](const char* column) {
+    std::ostringstream o;
+    for (std::size_t k = 0; k < loads.size(); ++k)
+      for (int s = 0; s < cfg.seeds; ++s) {
+        fs::path file = fs::path(load_name(loads[k]));
+        if (s > 0) file /= "seed_" + std::to_string(cfg.box.seed + static_cast<unsigned>(s));
+        o << (k || s ? ", " : "") << "'" << (file / "timeseries.csv").string() << "' skip 1 using ($2*1000):" << column
+          << " with lines lw " << (s ? 1 : 2) << " lc " << k + 1
+          << (s ? std::string(" notitle") : " title '" + load_name(loads[k]) + " N" +
+                                                (cfg.seeds > 1 ? " (" + std::to_string(cfg.seeds) + " packings)" : "") + "'");
+      }
+    return o.str();
+  };
   std::ostringstream g;
   g << "set terminal pngcairo size 900,600\nset datafile separator ','\nset key top left\nset grid\n";
   g << "set output 'shear_force.png'\nset xlabel 'shear displacement [mm]'\n"
-    << "set ylabel 'shear force [N]'\nset title 'Shear force against displacement (cf. the paper, Fig. 4)'\nplot ";
-  for (std::size_t k = 0; k < loads.size(); ++k)
-    g << (k ? ", " : "") << "'" << (fs::path(load_name(loads[k])) / "timeseries.csv").string()
-      << "' skip 1 using ($2*1000):3 with lines lw 2 title '" << load_name(loads[k]) << " N'";
+    << "set ylabel 'shear force [N]'\nset title 'Shear force against displacement (cf. the paper, Fig. 4)'\nplot "
+    << curves("3");
   g << "\nset output 'dilation.png'\nset ylabel 'dilation of the disk [mm]'\n"
-    << "set title 'Dilation (disk height change) against displacement'\nplot ";
-  for (std::size_t k = 0; k < loads.size(); ++k)
-    g << (k ? ", " : "") << "'" << (fs::path(load_name(loads[k])) / "timeseries.csv").string()
-      << "' skip 1 using ($2*1000):($5*1000) with lines lw 2 title '" << load_name(loads[k]) << " N'";
-  g << "\nset output 'mohr_coulomb.png'\nset xlabel 'normal load [N]'\n"
-    << "set ylabel 'peak shear force [N]'\nset title 'Mohr-Coulomb lines (cf. the paper, Fig. 5)'\nset xrange [0:700]\n"
-    << "set yrange [0:*]\n$paper << EOD\n";
-  for (std::size_t k = 0; k < dem::paper::loads_N.size(); ++k)
-    g << dem::paper::loads_N[k] << "," << dem::paper::simulated_peak_N[k] << "," << dem::paper::measured_peak_N[k] << "\n";
-  g << "EOD\n";
-  const std::vector<double> paper_loads(dem::paper::loads_N.begin(), dem::paper::loads_N.end());
-  const auto paper_model = dem::analysis::fit_mohr_coulomb(
-      paper_loads, {dem::paper::simulated_peak_N.begin(), dem::paper::simulated_peak_N.end()}, 1.0);  // intercept and slope do not depend on the area
-  const auto paper_soil = dem::analysis::fit_mohr_coulomb(
-      paper_loads, {dem::paper::measured_peak_N.begin(), dem::paper::measured_peak_N.end()}, 1.0);  // intercept and slope do not depend on the area
-  g << "plot " << mc.intercept_N << " + " << mc.slope << "*x lw 2 title 'ours', " << paper_model.intercept_N << " + "
-    << paper_model.slope << "*x lw 2 dt 2 title 'paper model (OLS of Table 2)', " << paper_soil.intercept_N << " + "
-    << paper_soil.slope << "*x lw 2 dt 3 title 'measurement (OLS of Table 2)', "
-    << "$paper using 1:2 with points pt 7 title 'paper model peaks', $paper using 1:3 with points pt 5 title 'measured peaks', "
-    << "'peaks.csv' skip 1 using 1:2 with points pt 9 ps 1.5 title 'our peaks'\n";
+    << "set title 'Dilation (disk height change) against displacement'\nplot " << curves("($5*1000)");
+  const bool paper_rig = cfg.box.box_radius == dem::ShearBoxConfig{}.box_radius &&
+                         cfg.box.ring_height == dem::ShearBoxConfig{}.ring_height;
+  const double max_load = *std::max_element(loads.begin(), loads.end());
+  const double x_max = 1.15 * (paper_rig ? std::max(max_load, dem::paper::loads_N.back()) : max_load);
+  g << "\nset output 'mohr_coulomb.png'\nset xlabel 'normal load [N]'\nset ylabel 'peak shear force [N]'\n"
+    << "set title 'Mohr-Coulomb (cf. the paper, Fig. 5); error bars: sd over packings'\nset xrange [0:" << x_max
+    << "]\nset yrange [0:*]\nplot ";
+  char legend[160];
+  if (have_fit) {
+    std::snprintf(legend, sizeof legend, "ours: c = %.3g Pa, phi = %.2f deg, R^2 = %.3f", mc.cohesion_Pa,
+                  mc.friction_angle_deg, mc.r_squared);
+    g << mc.intercept_N << " + " << mc.slope << "*x lw 2 lc 1 title '" << legend << "', ";
+  }
+  g << "'peaks.csv' skip 1 using 1:2:3 with yerrorbars pt 9 ps 1.5 lc 1 title 'our peaks'";
+  if (paper_rig) {
+    const std::vector<double> paper_loads(dem::paper::loads_N.begin(), dem::paper::loads_N.end());
+    // Intercept and slope do not depend on the area.
+    const auto model = dem::analysis::fit_mohr_coulomb(
+        paper_loads, {dem::paper::simulated_peak_N.begin(), dem::paper::simulated_peak_N.end()}, 1.0);
+    const auto soil = dem::analysis::fit_mohr_coulomb(
+        paper_loads, {dem::paper::measured_peak_N.begin(), dem::paper::measured_peak_N.end()}, 1.0);
+    g << ", " << model.intercept_N << " + " << model.slope << "*x lw 2 dt 2 lc 2 title 'paper model (OLS of Table 2)', "
+      << soil.intercept_N << " + " << soil.slope << "*x lw 2 dt 3 lc 3 title 'measurement (OLS of Table 2)', "
+      << "'-' using 1:2 with points pt 7 lc 2 title 'paper model peaks', '-' using 1:2 with points pt 5 lc 3 "
+      << "title 'measured peaks'\n";
+    for (const auto* column : {&dem::paper::simulated_peak_N, &dem::paper::measured_peak_N}) {
+      for (std::size_t k = 0; k < paper_loads.size(); ++k) g << paper_loads[k] << "," << (*column)[k] << "\n";
+      g << "e\n";
+    }
+  } else {
+    g << "\n";
+  }
   const fs::path script = dir / "plots.gp";
   dem::io::write_atomic(script.string(), g.str());
   if (std::system(("cd '" + dir.string() + "' && gnuplot plots.gp 2> /dev/null").c_str()) != 0)
@@ -335,7 +364,7 @@ int run_series(const SeriesOptions& o) {
 
     dem::ShearHooks hooks;
     hooks.progress = [&, job, load, seed = c.seed](const dem::Progress& p) {
-      if (o.quiet) return;
+      if (o.quiet || !(p.steps_per_s > 0.0)) return;  // nothing measured yet at the start of a phase
       std::lock_guard<std::mutex> lk(print);
       const auto now = clock::now();
       if (std::chrono::duration<double>(now - (*last_print)[job]).count() < 10.0) return;
@@ -507,6 +536,14 @@ int run_series(const SeriesOptions& o) {
                              {(dir / "summary.json").string(), summary.dump(2) + "\n"}});
 
   // The comparison with the paper's Tables 2 and 3.
+  auto ours = [&](int l) {  // the mean, and its sd over packings when there are several
+    char b[48];
+    if (nseed > 1)
+      std::snprintf(b, sizeof b, "%.2f+-%.2f", peak_mean[l], sdev(peaks[l]));
+    else
+      std::snprintf(b, sizeof b, "%.2f", peak_mean[l]);
+    return std::string(b);
+  };
   std::printf("\nTable 2: peak shear force [N] (ours: %d packing(s), mean%s)\n", nseed, nseed > 1 ? " +- sd" : "");
   std::printf("%8s %12s %12s %16s %12s %12s\n", "N [N]", "paper sim", "measured", "ours", "vs sim", "vs meas");
   for (int l = 0; l < nload; ++l) {
@@ -514,11 +551,11 @@ int run_series(const SeriesOptions& o) {
     for (std::size_t k = 0; k < dem::paper::loads_N.size(); ++k)
       if (dem::paper::loads_N[k] == cfg.normal_loads[l]) ref = static_cast<int>(k);
     if (ref < 0) {
-      std::printf("%8g %12s %12s %10.2f+-%-5.2f\n", cfg.normal_loads[l], "-", "-", peak_mean[l], sdev(peaks[l]));
+      std::printf("%8g %12s %12s %16s\n", cfg.normal_loads[l], "-", "-", ours(l).c_str());
       continue;
     }
-    std::printf("%8g %12.2f %12.2f %10.2f+-%-5.2f %11.1f%% %11.1f%%\n", cfg.normal_loads[l], dem::paper::simulated_peak_N[ref],
-                dem::paper::measured_peak_N[ref], peak_mean[l], sdev(peaks[l]),
+    std::printf("%8g %12.2f %12.2f %16s %11.1f%% %11.1f%%\n", cfg.normal_loads[l], dem::paper::simulated_peak_N[ref],
+                dem::paper::measured_peak_N[ref], ours(l).c_str(),
                 100.0 * (peak_mean[l] / dem::paper::simulated_peak_N[ref] - 1.0),
                 100.0 * (peak_mean[l] / dem::paper::measured_peak_N[ref] - 1.0));
   }
@@ -529,9 +566,9 @@ int run_series(const SeriesOptions& o) {
                 dem::paper::measured_cohesion_Pa, mc.cohesion_Pa, mc.r_squared);
     std::printf("%-22s %12.2f %12.2f %12.2f\n", "friction angle [deg]", dem::paper::simulated_phi_deg,
                 dem::paper::measured_phi_deg, mc.friction_angle_deg);
-    std::printf("(the paper's cohesions follow from its Table 2 only with a 60 mm box; see README)\n");
+    std::printf("(the paper's cohesions follow from its Table 2 only with a 60 mm box; see docs/validation.md)\n");
   }
-  plot(dir, cfg.normal_loads, mc);
+  plot(dir, cfg, nload >= 2, mc);
   folder->commit();
   std::printf("\nwrote %s/summary.json, config.toml, <load>/timeseries.csv, plots; run time %.1f s\n", target.string().c_str(),
               summary["run_time_s"].get<double>());

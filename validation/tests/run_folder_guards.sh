@@ -3,7 +3,8 @@
 # a second run into a folder in use is refused at once; a fresh run into an old run's folder is refused
 # unless --overwrite; an --overwrite run that fails (here: a file-size limit, as a full disk) leaves
 # the old results byte-identical and no temporary file behind; --sample refuses the keys that shape the
-# sample and applies the test's own; a corrupt checkpoint is refused before any work.
+# sample and applies the test's own; a corrupt checkpoint is refused before any work; a run describes
+# itself and its figures draw every packing.
 # Usage: run_folder_guards.sh SHEARBOX CONFIG WORKDIR
 set -euo pipefail
 bin=$1 config=$2 work=$3
@@ -102,4 +103,13 @@ assert s["law"] == "hertz_mindlin" and s["protocol"]["dt_s"] == 1e-5, (s["law"],
 assert any("no peak before the end" in w for w in s["warnings"]), s["warnings"]
 PY
 echo "summary.json: version, commit, law, protocol, warnings"
+
+# 9. The figures of a run with several packings draw every packing (they used to show the first only).
+"$bin" series "${short[@]}" --seeds 2 --out f2 > /dev/null
+for f in shear_force.png dilation.png; do
+  [ -s "a.copy/$f" ] && [ -s "f2/$f" ] || fail "$f was not drawn"
+  if cmp -s "a.copy/$f" "f2/$f"; then fail "$f of a 2-packing run is the 1-packing run's"; fi
+done
+grep -q "seed_8/timeseries.csv" f2/plots.gp || fail "the second packing is not in the figures"
+echo "figures: every packing drawn"
 echo PASS
