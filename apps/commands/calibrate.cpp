@@ -147,6 +147,9 @@ int run_calibrate(CalibrateOptions o) {
   std::signal(SIGINT, calibrate_request_stop);
   std::signal(SIGTERM, calibrate_request_stop);
   dem::calibration::ParallelSimulator dem_sim(cfg.threads, &calibrate_stop);
+  dem_sim.set_progress([](std::size_t done, std::size_t batch, double t, std::size_t before) {
+    dem::io::print_test_progress("calibrate", done, batch, t, before);
+  });
   std::unique_ptr<dem::io::ProbeJournal> journal;
   const fs::path out = folder ? folder->path() : fs::path();
   if (folder) {

@@ -88,6 +88,9 @@ int run_diagnose(const DiagnoseOptions& o) {
   std::signal(SIGINT, diagnose_request_stop);
   std::signal(SIGTERM, diagnose_request_stop);
   dem::calibration::ParallelSimulator dem_sim(cfg.threads, &diagnose_stop);
+  dem_sim.set_progress([](std::size_t done, std::size_t batch, double t, std::size_t before) {
+    dem::io::print_test_progress("diagnose", done, batch, t, before);
+  });
   dem::io::ProbeJournal journal(dem_sim, work / "probes", cfg);
   dem::calibration::Simulator& sim = dem_sim;
   dem::diagnosis::Result r;

@@ -9,6 +9,7 @@
 #include "calibration/calibration.hpp"
 #include "commands/commands.hpp"
 #include "diagnosis/diagnosis.hpp"
+#include "io/probe_journal.hpp"
 #include "io/shear_config.hpp"
 #include "io/toml_config.hpp"
 
@@ -63,6 +64,9 @@ int run_synth(const SynthOptions& o) {
     return 2;
   }
   dem::calibration::ParallelSimulator sim(cfg.threads);
+  sim.set_progress([](std::size_t done, std::size_t batch, double t, std::size_t before) {
+    dem::io::print_test_progress("synth", done, batch, t, before);
+  });
   std::vector<dem::calibration::Curve> curves;
   dem::calibration::simulate_measured(sim, cfg.box, o.loads, cfg.peak_window, o.noise, o.seed, &curves);
   std::ostringstream csv;

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <mutex>
@@ -320,6 +321,7 @@ std::vector<std::vector<Curve>> ParallelSimulator::shear(const std::vector<Shear
       }
   std::mutex keeping;
   std::atomic<std::size_t> done{0};
+  const auto batch_start = std::chrono::steady_clock::now();
   try {
     pool(threads_, todo.size(), [&](std::size_t job) {
       const auto [p, l] = todo[job];
@@ -342,11 +344,12 @@ std::vector<std::vector<Curve>> ParallelSimulator::shear(const std::vector<Shear
       }
       RecordedCurve rec = record_through_load_train(packings[p].extensions, loads[l], x, f, dz);
       out[p][l] = {std::move(rec.displacement_m), std::move(rec.shear_force_N), std::move(rec.dilation_m)};
+      const std::lock_guard<std::mutex> lock(keeping);
       ++done;
-      if (store_.keep) {
-        const std::lock_guard<std::mutex> lock(keeping);
-        store_.keep(packings[p], loads[l], out[p][l]);
-      }
+      if (store_.keep) store_.keep(packings[p], loads[l], out[p][l]);
+      if (progress_)
+        progress_(done, todo.size(),
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - batch_start).count(), tests_);
     });
   } catch (...) {
     tests_ += done;

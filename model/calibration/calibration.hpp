@@ -87,6 +87,10 @@ class ParallelSimulator : public Simulator {
   // stop: when it becomes true, running tests throw Interrupted (nullptr: never).
   explicit ParallelSimulator(int threads, const std::atomic<bool>* stop = nullptr) : threads_(threads), stop_(stop) {}
   void set_store(Store s) { store_ = std::move(s); }
+  // Called (one at a time) as each test of a batch finishes: tests done and run in this batch, the
+  // batch's size, the seconds since it started, and the tests run before it. Empty: silent.
+  using Progress = std::function<void(std::size_t done, std::size_t batch, double elapsed_s, std::size_t before)>;
+  void set_progress(Progress p) { progress_ = std::move(p); }
   Sample sample(const ShearBoxConfig& c) override;
   std::vector<std::vector<Curve>> shear(const std::vector<ShearBoxConfig>& packings,
                                         const std::vector<double>& loads) override;
@@ -98,6 +102,7 @@ class ParallelSimulator : public Simulator {
   int threads_;
   const std::atomic<bool>* stop_;
   Store store_;
+  Progress progress_;
   std::vector<std::pair<std::string, Sample>> cache_;
   std::size_t tests_ = 0, recalled_ = 0;
 };

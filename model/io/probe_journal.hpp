@@ -108,6 +108,16 @@ inline void check_measured(const MeasuredData& d, const SeriesConfig& cfg, const
                                    "centimetres: is the file in millimetres?");
 }
 
+// One line per finished shear test of a command that runs many (calibrate, diagnose, synth): the tests
+// of the current batch done out of its size, the batch's ETA, and the tests run in all.
+inline void print_test_progress(const char* command, std::size_t done, std::size_t batch, double elapsed_s,
+                                std::size_t before) {
+  const double eta = done > 0 ? elapsed_s * double(batch - done) / double(done) : 0.0;
+  std::printf("  [%s] test %zu/%zu of this batch done, %.0f s, ETA %.0f s (%zu tests in all)\n", command, done, batch,
+              elapsed_s, eta, before + done);
+  std::fflush(stdout);
+}
+
 inline dem::calibration::Measured to_measured(const MeasuredData& d) {
   dem::calibration::Measured m;
   m.normal_loads_N = d.normal_loads_N;
