@@ -54,7 +54,7 @@ int run_diagnose(const DiagnoseOptions& o) {
     dem::io::check_measured(train_data, cfg, o.measured);
     train = dem::io::to_measured(train_data);
     if (!o.check.empty()) {
-      const auto check_data = dem::io::read_measured(o.check);
+      const auto check_data = dem::io::read_measured(o.check, 1);  // held out: predicted, never fitted
       dem::io::check_measured(check_data, cfg, o.check);
       check = dem::io::to_measured(check_data);
     }
@@ -195,7 +195,8 @@ Runner add_diagnose(CLI::App& app) {
       app.add_subcommand("diagnose", "Find which catalogue effect the base model misses in measured curves, and the gain");
   sub->add_option("--measured", o->measured, "Training curves CSV: normal_load_N,displacement_m,shear_force_N[,dilation_m]")
       ->required();
-  sub->add_option("--check", o->check, "Held-out curves CSV (the gain is measured on them; default leave-one-load-out)");
+  sub->add_option("--check", o->check,
+                  "Held-out curves CSV, one load or more (the gain is measured on them; default leave-one-load-out)");
   sub->add_option("--config", o->config, "Base TOML configuration, frozen (default: the paper's)");
   sub->add_option("--set", o->sets, "Override a key of the base (repeatable)");
   sub->add_option("--json", o->json_out, "Result JSON (the report, residual CSV and plot go beside it)")->required();

@@ -38,7 +38,7 @@ std::string shown(std::string_view s) {
 }
 }  // namespace
 
-MeasuredData parse_measured(std::string_view text, const std::string& name) {
+MeasuredData parse_measured(std::string_view text, const std::string& name, std::size_t min_loads) {
   const std::vector<std::string> peaks_cols = {"normal_load_N", "peak_shear_force_N"};
   const std::vector<std::string> curve_cols = {"normal_load_N", "displacement_m", "shear_force_N", "dilation_m"};
   auto fail = [&](std::size_t line, const std::string& what) -> MeasuredDataError {
@@ -126,17 +126,17 @@ MeasuredData parse_measured(std::string_view text, const std::string& name) {
       d.peak_shear_force_N.push_back(*std::max_element(c.shear_force_N.begin(), c.shear_force_N.end()));
     }
   }
-  if (d.normal_loads_N.size() < 2)
+  if (d.normal_loads_N.size() < min_loads)
     throw fail(last_line, std::to_string(d.normal_loads_N.size()) +
                               " normal load(s); a Mohr-Coulomb fit and a calibration need at least 2");
   return d;
 }
 
-MeasuredData read_measured(const std::string& path) {
+MeasuredData read_measured(const std::string& path, std::size_t min_loads) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw MeasuredDataError("cannot read the measured-data file " + path);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parse_measured(text, path);
+  return parse_measured(text, path, min_loads);
 }
 
 }  // namespace dem::io

@@ -29,8 +29,9 @@ struct MeasuredData {
   std::vector<MeasuredCurve> curves;       // empty for peaks-only data
 };
 
-// name: what the messages call the input (a file name).
-MeasuredData parse_measured(std::string_view text, const std::string& name);
-MeasuredData read_measured(const std::string& path);
+// name: what the messages call the input (a file name). min_loads: 2 for data that is fitted (a
+// calibration, a Mohr-Coulomb fit, the diagnosis' training data); 1 for held-out data, only predicted.
+MeasuredData parse_measured(std::string_view text, const std::string& name, std::size_t min_loads = 2);
+MeasuredData read_measured(const std::string& path, std::size_t min_loads = 2);
 
 }  // namespace dem::io

@@ -65,3 +65,11 @@ TEST_CASE("measured data: a curve file gives its loads, curves and peaks", "[ver
   CHECK(d.curves[0].dilation_m[2] == -2e-5);
   CHECK(d.curves[1].displacement_m[1] == 1e-3);
 }
+
+TEST_CASE("measured data: held-out data may have a single load, fitted data may not", "[verification]") {
+  const std::string one = "normal_load_N,displacement_m,shear_force_N\n200,0,0\n200,0.001,80\n200,0.002,75\n";
+  CHECK_THROWS_WITH(dem::io::parse_measured(one, "t.csv"), Catch::Contains("1 normal load(s)"));
+  const auto d = dem::io::parse_measured(one, "t.csv", 1);
+  REQUIRE(d.curves.size() == 1);
+  CHECK(d.peak_shear_force_N == std::vector<double>{80.0});
+}
