@@ -46,7 +46,7 @@ class ProbeJournal {
     s.box = c;
     std::ostringstream o;
     o.precision(17);
-    o << to_toml(s) << "\n# load " << load << "\n";
+    o << canonical_toml(s) << "\n# load " << load << "\n";
     return o.str();
   }
   std::filesystem::path file(const std::string& k) const {

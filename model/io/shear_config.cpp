@@ -21,8 +21,9 @@
 namespace dem::io {
 
 namespace {
-// `key = value  # [unit] doc` lines, section by section, from the parameter table.
-std::string document(const SeriesConfig& c, const std::string& header) {
+// `key = value  # [unit] doc` lines, section by section, from the parameter table (without the
+// comments when !commented).
+std::string document(const SeriesConfig& c, const std::string& header, bool commented = true) {
   std::ostringstream o;
   o << header;
   for (const auto& s : sections()) {
@@ -30,6 +31,10 @@ std::string document(const SeriesConfig& c, const std::string& header) {
     for (const auto& p : parameters()) {
       if (p.section != s) continue;
       std::string line = p.key + " = " + format_value(p, p.get(c));
+      if (!commented) {
+        o << line << "\n";
+        continue;
+      }
       if (line.size() < 26) line.resize(26, ' ');
       o << line << "  # " << (p.unit == "-" ? "" : "[" + p.unit + "] ") << p.doc << "\n";
     }
@@ -172,6 +177,7 @@ void check_run_size(const SeriesConfig& c, bool force) {
 }
 
 std::string to_toml(const SeriesConfig& c) { return document(c, "# resolved configuration of this run\n"); }
+std::string canonical_toml(const SeriesConfig& c) { return document(c, "", false); }
 
 SeriesConfig load_series(const std::string& file, const std::vector<std::string>& sets) {
   toml::table t = file.empty() ? parse_toml(default_shear_toml(), true) : parse_toml(file);

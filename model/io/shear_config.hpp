@@ -27,6 +27,8 @@ SeriesConfig read_series(const toml::table& root);
 SeriesConfig load_series(const std::string& file, const std::vector<std::string>& sets);
 // The resolved configuration as TOML (saved beside the results).
 std::string to_toml(const SeriesConfig& c);
+// The same without comments: a key for stored results that does not change when a doc line does.
+std::string canonical_toml(const SeriesConfig& c);
 // Refuses (ConfigError naming `what`) loads that are not finite and > 0, repeated, or more than the
 // rig's loading disk can apply to its bed.
 void check_loads(const SeriesConfig& c, const std::vector<double>& loads, const std::string& what);
