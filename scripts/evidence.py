@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Prints the diagnostic tables of the README from a `shearbox series` run folder:
+"""Prints the diagnostic tables of docs/validation.md from a `shearbox series` run folder:
 per load the bed, bonds, peak and the shear force split by source at the peak; and a histogram of the
 heights at which bonds broke during shear (all loads and seeds).
 Usage: python3 scripts/evidence.py RUNDIR"""

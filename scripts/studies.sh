@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The studies quoted in the README, each a full paper series (8 mm) with one change:
+# The studies quoted in docs/validation.md, each a full paper series (8 mm) with one change:
 #   rate_1.66, rate_3.32         shear speed 2x and 4x the paper's 0.83 mm/s (the rate study)
 #   bonds_after_consolidation    bonds formed after the normal load instead of after settling
 #   disk_fixed_in_x              the loading disk does not move with the upper ring

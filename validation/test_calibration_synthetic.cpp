@@ -6,7 +6,7 @@
 // radius) and step 4 (S = tau_c / du on the truth's packing). Step 2 is given the truth's strengths
 // (--bond-strength configured): the paper's tau_c = cohesion has a self-consistent truth only when the
 // bonds crossing the shear plane cover it (n pi R_B^2 ~ box area), i.e. not for a bond radius drawn
-// freely below the particle radius (README, Calibration).
+// freely below the particle radius (docs/calibration.md).
 //
 // Specimen: data/synthetic/reduced.toml. SHEARBOX_SYNTH_DRAWS (default 5) and SHEARBOX_SYNTH_SEED
 // (default 20261212) choose the draws; the seed is printed, so any draw can be rerun.

@@ -5,7 +5,7 @@
 //
 // Draws: SHEARBOX_TWIN_DRAWS (default 20, balanced: the same number of each effect and of none, in a
 // shuffled order) from SHEARBOX_TWIN_SEED (default 20261212), printed so any draw can be rerun.
-// Magnitudes, log-uniform, all above the detection limits the README states for this specimen:
+// Magnitudes, log-uniform, all above the detection limits docs/diagnosis.md states for this specimen:
 //   machine_compliance 2e4 ... 1e5 N/m, seating_offset 0.3 ... 1 mm, rolling_resistance 0.1 ... 0.3,
 //   box_friction 0.1 ... 0.3; noise 0.5 ... 2 % of each curve's peak. (A first run from 0.2 mm, 0.06
 //   and 0.05 missed seating 0.26 mm, box friction 0.069 and 0.087 and took rolling 0.071 for compliance:

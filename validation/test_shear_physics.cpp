@@ -1,5 +1,5 @@
 // Gated physics of the shear test on a reduced but honest configuration: the paper's sample and
-// parameters, sheared 1 mm at 4 x the paper's speed (the full 8 mm run is the README's).
+// parameters, sheared 1 mm at 4 x the paper's speed (the full 8 mm run is in docs/validation.md).
 #include <catch2/catch.hpp>
 #include <omp.h>
 

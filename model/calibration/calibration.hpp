@@ -115,7 +115,7 @@ struct Options {
   double gradient_range_m = 1e-3;        // step 1: displacement range of the initial gradient
   double shear_modulus_min = 2e5, shear_modulus_max = 5e7;  // step 1 bracket [Pa]
   // Step 5 bracket x radius_min. Up to twice the smallest radius: the measured soil's cohesion needs
-  // bonds wider than the smallest spheres (README, Calibration).
+  // bonds wider than the smallest spheres (docs/calibration.md).
   double bond_radius_min_factor = 0.05, bond_radius_max_factor = 2.0;
   int peak_window = 5;                   // moving-average window of the peak (as the series)
   // Step 2: "cohesion" (the paper: tau_c = the measured cohesion, sigma_c = 2 tau_c) or "configured"

@@ -40,7 +40,7 @@ struct Settings {
   // stops only where one sphere has passed into the other (a particle tunnelling, a numerical failure);
   // Hertz's law has left its small-strain range long before, which the runs report (max_overlap_ratio):
   // the paper's soft spheres (G = 2.88 MPa) reach overlaps of 0.8-1.0 of the smaller radius at 600 N,
-  // at contact forces of only ~20 N (README, Overlaps). Sphere-wall overlaps stop at min(1, this) x the
+  // at contact forces of only ~20 N (docs/reliability.md, guards during a run). Sphere-wall overlaps stop at min(1, this) x the
   // radius: a centre through a wall.
   std::uint64_t guard_interval = 100;
   double max_overlap_fraction = 2.0;
