@@ -70,7 +70,10 @@ struct ShearBoxConfig {
   } extensions;
 };
 
-// Throws std::invalid_argument naming the key, the value and the allowed range.
+// Throws std::invalid_argument naming the key, the value and the allowed range. The model's own
+// contract, for configurations built in code (the calibration's probes, tests): signs and the
+// cross-key rules of the rig. A configuration read from a file is first checked against each key's
+// full range by the parameter table (io/parameters.hpp), which is the stricter, user-facing check.
 void validate(const ShearBoxConfig& c);
 
 // Wall indices of the rig inside the System.
