@@ -2,7 +2,8 @@
 # `layers.includes` (scripts/check_layers.py) fails if a file includes a header of a higher layer.
 #   dem_core       the physics: materials, particles, contact laws, walls, neighbours, bonds, integrator
 #   dem_rig        experiments over the core: the two-body impact, the shear box, the load train, workloads
-#   dem_workflows  what is computed from many tests: peaks and Mohr-Coulomb, calibration, diagnosis (GSL)
+#   dem_workflows  what is computed from many tests: the test runner, the 1-D solvers, peaks and Mohr-Coulomb,
+#                  calibration, diagnosis (GSL)
 #   dem_io         files and formats: the parameter table, TOML, CSV, JSON, VTK, checkpoints, the journal
 # No file format and no command line below dem_io.
 add_library(dem_core
@@ -26,8 +27,11 @@ add_library(dem_rig
 target_link_libraries(dem_rig PUBLIC dem_core)
 
 add_library(dem_workflows
+  runner/test_runner.cpp
+  numerics/solvers.cpp
   analysis/mohr_coulomb.cpp
   calibration/calibration.cpp
+  calibration/steps.cpp
   diagnosis/diagnosis.cpp
 )
 target_link_libraries(dem_workflows PUBLIC dem_rig GSL::gsl)

@@ -2,7 +2,7 @@
 """Fails when a file includes a project header of a higher layer (the layers of model/CMakeLists.txt).
 
 Layers, bottom up: core physics (model/core ... model/integrate) < rig (model/experiments) <
-workflows (model/analysis, calibration, diagnosis) and the verification catalogue < io (model/io) <
+workflows (model/runner, numerics, analysis, calibration, diagnosis) and the verification catalogue < io (model/io) <
 the tests and benchmarks < the command line (apps/). A header is named by its path under model/ (or,
 inside apps/, under apps/). Usage: check_layers.py REPO_ROOT
 """
@@ -13,7 +13,7 @@ import sys
 LAYERS = {
     **{d: 0 for d in ("core", "materials", "particles", "contact", "walls", "neighbours", "bonds", "integrate")},
     "experiments": 1,
-    **{d: 2 for d in ("analysis", "calibration", "diagnosis")},
+    **{d: 2 for d in ("runner", "numerics", "analysis", "calibration", "diagnosis")},
     "catalogue": 2,
     "io": 3,
     "tests": 4,

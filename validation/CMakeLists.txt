@@ -6,6 +6,7 @@ add_executable(validation_tests
   test_regression.cpp
   test_checkpoint_integrity.cpp
   test_calibration.cpp
+  test_calibration_steps.cpp
   test_calibration_synthetic.cpp
   test_diagnosis_twin.cpp
 )

@@ -1,6 +1,5 @@
-// The calibration procedure (model/calibration) against a simulator with a known closed form, so that
-// the truth is exact: the initial gradient is k G (1 + e_s) and the peak c0 + L tan(phi) + b R_B^2 (1 + e_s)
-// for packing s (e_s a fixed packing-to-packing scatter), as the DEM's trends are. The calibration must
+// The calibration procedure (model/calibration) end to end against the simulator with a closed form of
+// closed_form_simulator.hpp, so that the truth is exact. The calibration must
 // find G and R_B back from curves made with known values, report intervals that contain them, and
 // reproduce the measured peaks; with peaks only it must keep the configured G and say so.
 #include <catch2/catch.hpp>
@@ -9,66 +8,15 @@
 #include <cmath>
 
 #include "calibration/calibration.hpp"
+#include "closed_form_simulator.hpp"
 #include "io/shear_config.hpp"
 #include "io/toml_config.hpp"
 
 using namespace dem;
 using namespace dem::calibration;
 
-namespace {
-constexpr double k_gradient = 0.01;   // [N/m per Pa]: gradient = k G
-constexpr double c0 = 20.0, tan_phi = 0.3, b_bond = 4e7;  // peak = c0 + tan_phi L + b R_B^2 [N]
-
-double scatter(unsigned seed) { return 0.03 * std::sin(1.7 * seed); }  // a fixed +-3 % per packing
-
-class ClosedFormSimulator : public Simulator {
- public:
-  Sample sample(const ShearBoxConfig& c) override {
-    // Two bonded spheres whose contact radii overlap by 1e-3 m: the stretch allowance is exactly that.
-    Sample s;
-    const int m = s.system.materials.add(c.soil);
-    s.system.particles.add(Vec3::Zero(), 0.003, c.soil.density, m, Vec3::Zero(), Vec3::Zero(), 0.004);
-    s.system.particles.add(Vec3(0.007, 0, 0), 0.003, c.soil.density, m, Vec3::Zero(), Vec3::Zero(), 0.004);
-    add_bond(s.system.bonds, s.system.particles, 0, 1, c.bond);
-    return s;
-  }
-  std::vector<std::vector<Curve>> shear(const std::vector<ShearBoxConfig>& packings,
-                                        const std::vector<double>& loads) override {
-    std::vector<std::vector<Curve>> out;
-    for (const auto& c : packings) {
-      std::vector<Curve> per_load;
-      const double e = scatter(c.seed);
-      for (double L : loads) {
-        const double peak = (c0 + tan_phi * L + b_bond * c.bond.radius * c.bond.radius) * (1.0 + e);
-        const double k = k_gradient * c.soil.shear_modulus() * (1.0 + e) * (1.0 + 0.002 * L);
-        Curve cv;
-        for (int n = 0; n <= 400; ++n) {
-          const double x = c.shear_distance * n / 400.0;
-          cv.displacement_m.push_back(x);
-          cv.shear_force_N.push_back(std::min(k * x, peak));
-        }
-        per_load.push_back(cv);
-      }
-      out.push_back(per_load);
-      ++runs;
-    }
-    return out;
-  }
-  int runs = 0;
-};
-
-Measured measured_from(ClosedFormSimulator& sim, const ShearBoxConfig& truth, const std::vector<double>& loads,
-                       bool curves) {
-  Measured m;
-  m.normal_loads_N = loads;
-  const auto c = sim.shear({truth}, loads);
-  for (std::size_t l = 0; l < loads.size(); ++l) {
-    m.peak_shear_force_N.push_back(curve_peak(c[0][l], 1));
-    if (curves) m.curves.push_back({loads[l], c[0][l].displacement_m, c[0][l].shear_force_N});
-  }
-  return m;
-}
-}  // namespace
+using dem::testing::ClosedFormSimulator;
+using dem::testing::measured_from;
 
 TEST_CASE("calibration pieces: gradient, interval, stretch allowance", "[validation]") {
   CHECK(initial_gradient({0, 1e-4, 2e-4, 3e-4, 5e-3}, {0, 5, 10, 15, 1}, 1e-3) == Approx(5e4));
@@ -208,7 +156,7 @@ TEST_CASE("the parallel simulator keeps each test as it finishes and recalls it"
   const auto cfg = dem::io::read_series(dem::io::parse_toml(std::string(SHEARBOX_DATA_DIR) + "/golden/small.toml"));
   const std::vector<double> loads{60.0, 100.0};
   std::atomic<bool> stop{false};
-  ParallelSimulator sim(1, &stop);
+  runner::TestRunner sim(1, &stop);
   std::vector<std::pair<double, Curve>> kept;
   sim.set_store({[&](const ShearBoxConfig&, double load, Curve& c) {
                    for (const auto& [l, k] : kept)
@@ -227,7 +175,7 @@ TEST_CASE("the parallel simulator keeps each test as it finishes and recalls it"
   const auto again = sim.shear({cfg.box}, loads);
   CHECK(sim.tests_recalled() == 1);
   CHECK(sim.tests_run() == 2);
-  ParallelSimulator plain(1);
+  runner::TestRunner plain(1);
   const auto ref = plain.shear({cfg.box}, loads);
   for (std::size_t l = 0; l < loads.size(); ++l) {
     CHECK(again[0][l].shear_force_N == ref[0][l].shear_force_N);

@@ -59,7 +59,7 @@ TEST_CASE("synthetic truth: the calibration recovers a drawn bond radius and she
   // disk passes through them (the escape guard stops the test); the truth range lies well inside.
   o.shear_modulus_min = 1e6;
   o.shear_modulus_max = 1.5e7;  // dt = 1e-5 s stays below 0.2 x the Rayleigh time
-  ParallelSimulator sim(2);
+  runner::TestRunner sim(2);
 
   std::vector<double> err_rb, err_g;
   int covered = 0;

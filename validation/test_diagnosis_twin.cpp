@@ -65,7 +65,7 @@ TEST_CASE("twin experiments: the diagnosis finds the hidden effect, its size and
   // The journal keeps every curve: the base model and its grid run once for all draws.
   const auto dir = std::filesystem::temp_directory_path() / ("shearbox_twin_" + std::to_string(seed));
   std::filesystem::remove_all(dir);
-  calibration::ParallelSimulator dem_sim(2);
+  runner::TestRunner dem_sim(2);
   dem::io::ProbeJournal journal(dem_sim, dir / "probes", cfg);
   calibration::Simulator& sim = dem_sim;
   diagnosis::Options o;  // packings 107 ... 110: seed + 100, as `shearbox diagnose --packings 4`

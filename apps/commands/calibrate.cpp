@@ -146,7 +146,7 @@ int run_calibrate(CalibrateOptions o) {
   calibrate_stop.store(false);
   std::signal(SIGINT, calibrate_request_stop);
   std::signal(SIGTERM, calibrate_request_stop);
-  dem::calibration::ParallelSimulator dem_sim(cfg.threads, &calibrate_stop);
+  dem::runner::TestRunner dem_sim(cfg.threads, &calibrate_stop);
   dem_sim.set_progress([](std::size_t done, std::size_t batch, double t, std::size_t before) {
     dem::io::print_test_progress("calibrate", done, batch, t, before);
   });

@@ -87,7 +87,7 @@ int run_diagnose(const DiagnoseOptions& o) {
   diagnose_stop.store(false);
   std::signal(SIGINT, diagnose_request_stop);
   std::signal(SIGTERM, diagnose_request_stop);
-  dem::calibration::ParallelSimulator dem_sim(cfg.threads, &diagnose_stop);
+  dem::runner::TestRunner dem_sim(cfg.threads, &diagnose_stop);
   dem_sim.set_progress([](std::size_t done, std::size_t batch, double t, std::size_t before) {
     dem::io::print_test_progress("diagnose", done, batch, t, before);
   });

@@ -63,7 +63,7 @@ int run_synth(const SynthOptions& o) {
     std::cerr << "shearbox synth: " << e.what() << "\n";
     return 2;
   }
-  dem::calibration::ParallelSimulator sim(cfg.threads);
+  dem::runner::TestRunner sim(cfg.threads);
   sim.set_progress([](std::size_t done, std::size_t batch, double t, std::size_t before) {
     dem::io::print_test_progress("synth", done, batch, t, before);
   });

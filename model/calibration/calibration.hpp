@@ -18,14 +18,13 @@
 // same packings, settled at the base G (common random numbers), so the solvers see a smooth function of
 // the parameters; each packing is also calibrated on its own, and the spread of those values gives the
 // reported 95 % interval.
-#include <atomic>
 #include <cstdint>
-#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "experiments/shear_box.hpp"
+#include "runner/test_runner.hpp"
 
 namespace dem::calibration {
 
@@ -55,57 +54,9 @@ struct Estimate {
 };
 Estimate estimate_over_packings(const std::vector<double>& values);
 
-// How the calibration runs the DEM (it never runs it another way). An implementation may run
-// independent tests in parallel and cache settled samples; ParallelSimulator does both.
-struct Curve {
-  std::vector<double> displacement_m, shear_force_N;
-  std::vector<double> dilation_m;  // filled by ParallelSimulator (not kept by every simulator)
-};
-class Simulator {
- public:
-  virtual ~Simulator() = default;
-  // The prepared (settled, bonded as configured) sample of a configuration; c.seed is the packing.
-  virtual Sample sample(const ShearBoxConfig& c) = 0;
-  // For every configuration (a packing) and every load: the shear force against displacement, as the
-  // instruments record them (through the configuration's load train, load_train.hpp).
-  virtual std::vector<std::vector<Curve>> shear(const std::vector<ShearBoxConfig>& packings,
-                                                const std::vector<double>& loads) = 0;
-};
-
-// Runs the tests of one call on `threads` threads (one OpenMP thread each); keeps the settled,
-// unbonded sample of every (seed, shear modulus, contact radius, friction) it has prepared, so that
-// probes that change only the bonds do not settle again. Results do not depend on `threads`.
-class ParallelSimulator : public Simulator {
- public:
-  // A store of finished tests (the commands' probe journal): `recall` fills the curve of a test it
-  // has and says so; `keep` is called (one at a time) as each test finishes, so that a stop or a
-  // failing test loses only the tests still running.
-  struct Store {
-    std::function<bool(const ShearBoxConfig&, double load, Curve&)> recall;
-    std::function<void(const ShearBoxConfig&, double load, const Curve&)> keep;
-  };
-  // stop: when it becomes true, running tests throw Interrupted (nullptr: never).
-  explicit ParallelSimulator(int threads, const std::atomic<bool>* stop = nullptr) : threads_(threads), stop_(stop) {}
-  void set_store(Store s) { store_ = std::move(s); }
-  // Called (one at a time) as each test of a batch finishes: tests done and run in this batch, the
-  // batch's size, the seconds since it started, and the tests run before it. Empty: silent.
-  using Progress = std::function<void(std::size_t done, std::size_t batch, double elapsed_s, std::size_t before)>;
-  void set_progress(Progress p) { progress_ = std::move(p); }
-  Sample sample(const ShearBoxConfig& c) override;
-  std::vector<std::vector<Curve>> shear(const std::vector<ShearBoxConfig>& packings,
-                                        const std::vector<double>& loads) override;
-  std::size_t tests_run() const { return tests_; }
-  std::size_t tests_recalled() const { return recalled_; }
-
- private:
-  const Sample& settled(const ShearBoxConfig& c);
-  int threads_;
-  const std::atomic<bool>* stop_;
-  Store store_;
-  Progress progress_;
-  std::vector<std::pair<std::string, Sample>> cache_;
-  std::size_t tests_ = 0, recalled_ = 0;
-};
+// How the calibration runs the DEM (it never runs it another way): runner/test_runner.hpp.
+using runner::Curve;
+using runner::Simulator;
 
 struct Options {
   std::vector<unsigned> seeds{101, 102};  // packings the calibration uses

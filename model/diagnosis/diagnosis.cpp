@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/text.hpp"
 #include "experiments/load_train.hpp"
 
 namespace dem::diagnosis {
@@ -35,12 +36,6 @@ void set_effect(ShearBoxConfig& c, const std::string& name, double value) {
 namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-std::string num(double v) {
-  std::ostringstream o;
-  o.precision(5);
-  o << v;
-  return o.str();
-}
 
 // Linear interpolation of a curve at x; NaN outside its displacement range.
 double value_at(const Curve& c, double x) {
@@ -262,8 +257,8 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
     r.noise_N = std::sqrt(s);
   }
   r.log.push_back("base model: " + std::to_string(o.seeds.size()) + " packings, " + std::to_string(f0.n) +
-                  " points, lag-1 correlation " + num(nm.rho) + " -> n_eff " + num(r.n_eff) + ", data noise " +
-                  num(r.noise_N) + " N, scaled chi2 " + num(scaled(f0, all_loads)));
+                  " points, lag-1 correlation " + short_number(nm.rho, 5) + " -> n_eff " + short_number(r.n_eff, 5) + ", data noise " +
+                  short_number(r.noise_N, 5) + " N, scaled chi2 " + short_number(scaled(f0, all_loads), 5));
 
   // Rolling resistance: DEM runs on the grid (plus the base value), interpolated linearly in between.
   std::vector<double> grid{base.extensions.rolling_resistance};
@@ -322,8 +317,8 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
     const Scan s = fit(e, all_loads);
     Candidate c{e.name, s.x_best, s.lo, s.hi, s.best - X0 + std::log(r.n_eff)};
     r.candidates.push_back(c);
-    r.log.push_back("candidate " + e.name + " = " + num(c.value) + " " + e.unit + " [" + num(c.ci_lo) + ", " +
-                    num(c.ci_hi) + "]: delta_BIC " + num(c.delta_bic));
+    r.log.push_back("candidate " + e.name + " = " + short_number(c.value, 5) + " " + e.unit + " [" + short_number(c.ci_lo, 5) + ", " +
+                    short_number(c.ci_hi, 5) + "]: delta_BIC " + short_number(c.delta_bic, 5));
   }
   std::sort(r.candidates.begin(), r.candidates.end(),
             [](const Candidate& a, const Candidate& b) { return a.delta_bic < b.delta_bic; });
@@ -334,10 +329,10 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
     r.value = top.value;
     r.ci_lo = top.ci_lo;
     r.ci_hi = top.ci_hi;
-    r.log.push_back("named " + top.effect + ": delta_BIC " + num(top.delta_bic) + " <= " + num(o.delta_bic_threshold));
+    r.log.push_back("named " + top.effect + ": delta_BIC " + short_number(top.delta_bic, 5) + " <= " + short_number(o.delta_bic_threshold, 5));
   } else {
-    r.log.push_back("none: the best candidate (" + top.effect + ", delta_BIC " + num(top.delta_bic) +
-                    ") does not reach " + num(o.delta_bic_threshold));
+    r.log.push_back("none: the best candidate (" + top.effect + ", delta_BIC " + short_number(top.delta_bic, 5) +
+                    ") does not reach " + short_number(o.delta_bic_threshold, 5));
   }
 
   // Residuals of the base model by load and by displacement range; the curves for the report.
@@ -410,7 +405,7 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
   }
   r.rmse_before_N = nb ? std::sqrt(sb / double(nb)) : nan;
   r.rmse_after_N = na ? std::sqrt(sa / double(na)) : nan;
-  r.log.push_back("gain on " + r.gain_on + ": RMSE " + num(r.rmse_before_N) + " N -> " + num(r.rmse_after_N) + " N");
+  r.log.push_back("gain on " + r.gain_on + ": RMSE " + short_number(r.rmse_before_N, 5) + " N -> " + short_number(r.rmse_after_N, 5) + " N");
   return r;
 }
 

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <iterator>
 
+#include "core/text.hpp"
+
 namespace dem::io {
 
 namespace {
@@ -24,11 +26,6 @@ std::vector<std::string_view> split(std::string_view line) {
     if (comma == std::string_view::npos) return out;
     start = comma + 1;
   }
-}
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
 }
 std::string shown(std::string_view s) {
   constexpr std::size_t max = 40;
@@ -95,7 +92,7 @@ MeasuredData parse_measured(std::string_view text, const std::string& name, std:
     if (!d.has_curves) {
       if (!d.normal_loads_N.empty() && !(v[0] > d.normal_loads_N.back()))
         throw fail(line_no, "normal_load_N " + std::string(fields[0]) + " does not increase (the row before has " +
-                                num(d.normal_loads_N.back()) + "); give the loads in increasing order");
+                                short_number(d.normal_loads_N.back()) + "); give the loads in increasing order");
       d.normal_loads_N.push_back(v[0]);
       d.peak_shear_force_N.push_back(v[1]);
       continue;
@@ -103,7 +100,7 @@ MeasuredData parse_measured(std::string_view text, const std::string& name, std:
     if (d.curves.empty() || v[0] != d.curves.back().normal_load_N) {
       if (!d.curves.empty() && !(v[0] > d.curves.back().normal_load_N))
         throw fail(line_no, "normal_load_N " + std::string(fields[0]) + " after the curve at " +
-                                num(d.curves.back().normal_load_N) +
+                                short_number(d.curves.back().normal_load_N) +
                                 " N: the loads do not increase (keep the rows of each load together, loads in "
                                 "increasing order)");
       d.curves.push_back({v[0], {}, {}, {}});
@@ -111,7 +108,7 @@ MeasuredData parse_measured(std::string_view text, const std::string& name, std:
     MeasuredCurve& c = d.curves.back();
     if (!c.displacement_m.empty() && v[1] < c.displacement_m.back())
       throw fail(line_no, "displacement_m " + std::string(fields[1]) + " is below the row before's (" +
-                              num(c.displacement_m.back()) + "): a curve must not go back");
+                              short_number(c.displacement_m.back()) + "): a curve must not go back");
     c.displacement_m.push_back(v[1]);
     c.shear_force_N.push_back(v[2]);
     if (d.has_dilation) c.dilation_m.push_back(v[3]);
@@ -120,7 +117,7 @@ MeasuredData parse_measured(std::string_view text, const std::string& name, std:
   if (d.has_curves) {
     for (const auto& c : d.curves) {
       if (c.displacement_m.size() < 3)
-        throw fail(last_line, "the curve at " + num(c.normal_load_N) + " N has " +
+        throw fail(last_line, "the curve at " + short_number(c.normal_load_N) + " N has " +
                                   std::to_string(c.displacement_m.size()) + " point(s); a curve needs at least 3");
       d.normal_loads_N.push_back(c.normal_load_N);
       d.peak_shear_force_N.push_back(*std::max_element(c.shear_force_N.begin(), c.shear_force_N.end()));

@@ -25,7 +25,7 @@ namespace dem::io {
 // ends with the same numbers; a killed run loses only the tests that were running.
 class ProbeJournal {
  public:
-  ProbeJournal(dem::calibration::ParallelSimulator& sim, std::filesystem::path dir, SeriesConfig base)
+  ProbeJournal(dem::runner::TestRunner& sim, std::filesystem::path dir, SeriesConfig base)
       : sim_(sim), dir_(std::move(dir)), base_(std::move(base)) {
     std::filesystem::create_directories(dir_);
     sim_.set_store({[this](const dem::ShearBoxConfig& c, double load, dem::calibration::Curve& curve) {
@@ -89,7 +89,7 @@ class ProbeJournal {
     }
     write_atomic(file(k).string(), o.str());
   }
-  dem::calibration::ParallelSimulator& sim_;
+  dem::runner::TestRunner& sim_;
   std::filesystem::path dir_;
   SeriesConfig base_;
 };

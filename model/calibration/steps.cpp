@@ -1,0 +1,433 @@
+#include "calibration/steps.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <numeric>
+#include <string>
+#include <utility>
+
+#include "core/text.hpp"
+#include "numerics/solvers.hpp"
+
+namespace dem::calibration {
+
+namespace {
+double mean(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size()); }
+double bond_radius_m(const ShearBoxConfig& c) { return c.bond.radius_is_factor ? c.bond.radius * c.radius_min : c.bond.radius; }
+
+// A parameter search in log space: probes of all packings at once; the per-packing values come from
+// each packing's own mismatch at the joint solution divided by the measured sensitivity.
+struct Search {
+  double joint;
+  std::vector<double> per_packing;
+};
+Search search_root(Calibration& k, const std::string& what, double lo, double hi,
+                   const std::function<ShearBoxConfig(double)>& apply,
+                   const std::function<std::vector<double>(const ShearBoxConfig&)>& mismatch) {
+  std::vector<std::pair<double, double>> seen;  // (log x, joint mismatch)
+  auto f = [&](double lx) {
+    const auto mm = mismatch(apply(std::exp(lx)));
+    seen.emplace_back(lx, mean(mm));
+    return seen.back().second;
+  };
+  const double a = std::log(lo), b = std::log(hi);
+  const double fa = f(a), fb = f(b);
+  const auto found = numerics::brent_root(f, a, b, fa, fb, k.options.tolerance, k.options.max_iterations);
+  if (!found)
+    throw CalibrationError(what + ": no root in the bracket [" + short_number(lo) + ", " + short_number(hi) + "] (the relative mismatch is " +
+                           short_number(fa) + " and " + short_number(fb) + " at its ends); widen the bracket or check the data");
+  const double root = *found;
+  const auto at = mismatch(apply(std::exp(root)));
+  // Sensitivity d(mismatch)/d(log x) from the two probes nearest the root on either side.
+  std::sort(seen.begin(), seen.end());
+  double slope = (fb - fa) / (b - a);
+  for (std::size_t j = 0; j + 1 < seen.size(); ++j)
+    if (seen[j].first <= root && seen[j + 1].first >= root && seen[j + 1].first > seen[j].first)
+      slope = (seen[j + 1].second - seen[j].second) / (seen[j + 1].first - seen[j].first);
+  Search out{std::exp(root), {}};
+  for (double v : at) out.per_packing.push_back(std::exp(root - v / slope));
+  k.result.log.push_back(what + ": " + short_number(out.joint) + " after " + std::to_string(seen.size() + 1) + " probes");
+  return out;
+}
+}  // namespace
+
+std::vector<ShearBoxConfig> Calibration::packings(const ShearBoxConfig& c) const { return with_packings(c, options.seeds); }
+
+std::vector<std::vector<double>> Calibration::peaks(const ShearBoxConfig& c, const std::vector<double>& at) {
+  const auto curves = sim.shear(packings(c), at);
+  std::vector<std::vector<double>> pk(options.seeds.size(), std::vector<double>(at.size()));
+  for (std::size_t p = 0; p < pk.size(); ++p)
+    for (std::size_t l = 0; l < at.size(); ++l) pk[p][l] = curve_peak(curves[p][l], options.peak_window);
+  return pk;
+}
+
+std::vector<std::size_t> Calibration::fit_loads() const {
+  const auto& loads = measured.normal_loads_N;
+  const std::size_t nl = loads.size();
+  std::vector<std::size_t> at;
+  if (options.fit == "least_squares") {
+    for (std::size_t l = 0; l < nl; ++l) at.push_back(l);
+    return at;
+  }
+  std::size_t j = 0;
+  if (options.fit_load_N > 0.0) {
+    j = nl;
+    for (std::size_t l = 0; l < nl; ++l)
+      if (loads[l] == options.fit_load_N) j = l;
+    if (j == nl) throw CalibrationError("step 5: the fit load " + short_number(options.fit_load_N) + " N is not a measured load");
+  }
+  return {j};
+}
+
+Calibration begin_calibration(const Measured& m, const ShearBoxConfig& base, const Options& o, Simulator& sim) {
+  if (m.normal_loads_N.size() < 2) throw CalibrationError("a calibration needs at least 2 normal loads");
+  if (!(o.area_m2 > 0.0)) throw CalibrationError("the shear area must be > 0 m^2");
+  if (o.seeds.empty()) throw CalibrationError("the calibration needs at least one packing seed");
+  if (o.fit != "least_squares" && o.fit != "one_load")
+    throw CalibrationError("step 5 fit \"" + o.fit + "\" is not allowed: least_squares or one_load");
+  if (o.bond_strength != "cohesion" && o.bond_strength != "configured")
+    throw CalibrationError("step 2 bond_strength \"" + o.bond_strength + "\" is not allowed: cohesion or configured");
+  if (!m.curves.empty() && m.curves.size() != m.normal_loads_N.size())
+    throw CalibrationError("the measured data have " + std::to_string(m.curves.size()) + " curves for " +
+                           std::to_string(m.normal_loads_N.size()) + " loads; give one per load or none");
+  Calibration k{m, o, sim, base, {}};
+  // Every probe settles its packings at the base G (see ShearBoxConfig::settle_shear_modulus).
+  if (!(k.current.settle_shear_modulus > 0.0)) k.current.settle_shear_modulus = base.soil.shear_modulus();
+  return k;
+}
+
+analysis::MohrCoulomb step2_bond_strengths(Calibration& k) {
+  ShearBoxConfig& cur = k.current;
+  const auto mc = analysis::fit_mohr_coulomb(k.measured.normal_loads_N, k.measured.peak_shear_force_N, k.options.area_m2);
+  if (k.options.bond_strength == "cohesion") {
+    if (!(mc.cohesion_Pa > 0.0))
+      throw CalibrationError("step 2: the measured peaks give a cohesion of " + short_number(mc.cohesion_Pa) +
+                             " Pa; bonds need a positive cohesion");
+    cur.bond.shear_strength = mc.cohesion_Pa;
+    cur.bond.normal_strength = 2.0 * mc.cohesion_Pa;
+    k.result.log.push_back("step 2: measured cohesion " + short_number(mc.cohesion_Pa) + " Pa (OLS of the peaks on " +
+                           short_number(k.options.area_m2) + " m^2, friction angle " + short_number(mc.friction_angle_deg) +
+                           " deg): tau_c = " + short_number(cur.bond.shear_strength) + " Pa, sigma_c = " +
+                           short_number(cur.bond.normal_strength) + " Pa");
+  } else {
+    k.result.log.push_back("step 2: bond strengths as configured: tau_c = " + short_number(cur.bond.shear_strength) +
+                           " Pa, sigma_c = " + short_number(cur.bond.normal_strength) + " Pa (measured cohesion " +
+                           short_number(mc.cohesion_Pa) + " Pa not used)");
+  }
+  k.result.bond_shear_strength_Pa = cur.bond.shear_strength;
+  k.result.bond_normal_strength_Pa = cur.bond.normal_strength;
+  return mc;
+}
+
+void step3_contact_radius(Calibration& k) {
+  k.result.contact_radius_factor = k.current.contact_radius_factor;
+  k.result.log.push_back("step 3: contact radius = " + short_number(k.current.contact_radius_factor) + " x the radius (as configured)");
+}
+
+void step4_bond_stiffness(Calibration& k) {
+  Result& r = k.result;
+  ShearBoxConfig& cur = k.current;
+  std::vector<double> du;
+  for (const auto& p : k.packings(cur)) du.push_back(bond_stretch_allowance(k.sim.sample(p).system));
+  r.stretch_allowance_m = mean(du);
+  r.bond_stiffness_Pa_m = cur.bond.shear_strength / r.stretch_allowance_m;
+  cur.bond.normal_stiffness = cur.bond.shear_stiffness = r.bond_stiffness_Pa_m;
+  r.log.push_back("step 4: du = mean of Rc_i + Rc_j - |xi - xj| over the bonds at formation = " +
+                  short_number(r.stretch_allowance_m) + " m; S_n = S_t = tau_c / du = " + short_number(r.bond_stiffness_Pa_m) + " Pa/m");
+}
+
+// The residuals [ln(gradient_sim / gradient_meas) at the lowest load, peak_sim / peak_meas - 1 at the
+// fit loads, ln of the gradients' ratio at the other fit loads] (one load for "one_load", all for
+// "least_squares"); the Jacobian by forward differences of h = 0.1 in ln.
+void steps1_and_5_jointly(Calibration& k) {
+  const Measured& m = k.measured;
+  const Options& o = k.options;
+  Result& r = k.result;
+  ShearBoxConfig& cur = k.current;
+  const auto& loads = m.normal_loads_N;
+  const std::size_t np = o.seeds.size();
+  if (m.curves.empty()) throw CalibrationError("steps 1 and 5 together need the measured curves");
+  const MeasuredCurve& low = m.curves.front();
+  const double g_meas = initial_gradient(low.displacement_m, low.shear_force_N, o.gradient_range_m);
+  if (!(g_meas > 0.0))
+    throw CalibrationError("step 1: the measured initial gradient at " + short_number(low.normal_load_N) + " N is " + short_number(g_meas) +
+                           " N/m; it must be positive");
+  const std::vector<std::size_t> at = k.fit_loads();
+  std::vector<double> run_loads{loads.front()};
+  for (std::size_t l : at)
+    if (l != 0) run_loads.push_back(loads[l]);
+  const double lo[2] = {std::log(o.shear_modulus_min), std::log(o.bond_radius_min_factor * cur.radius_min)};
+  const double hi[2] = {std::log(o.shear_modulus_max), std::log(o.bond_radius_max_factor * cur.radius_min)};
+  int evaluations = 0;
+  auto residuals = [&](const double x[2]) {
+    ShearBoxConfig c = cur;
+    set_shear_modulus(c, std::exp(x[0]));
+    c.bond.radius = std::exp(x[1]);
+    c.bond.radius_is_factor = false;
+    const auto curves = k.sim.shear(k.packings(c), run_loads);
+    ++evaluations;
+    std::vector<std::vector<double>> res(np);
+    for (std::size_t p = 0; p < np; ++p) {
+      const Curve& cl = curves[p][0];
+      res[p].push_back(std::log(std::max(1e-12, initial_gradient(cl.displacement_m, cl.shear_force_N, o.gradient_range_m)) / g_meas));
+      auto run_index = [&](std::size_t l) {
+        return l == 0 ? std::size_t{0}
+                      : static_cast<std::size_t>(std::find(run_loads.begin(), run_loads.end(), loads[l]) - run_loads.begin());
+      };
+      for (std::size_t l : at)
+        res[p].push_back(curve_peak(curves[p][run_index(l)], o.peak_window) / m.peak_shear_force_N[l] - 1.0);
+      // With several fit loads, their gradients too: the contacts stiffen with the load (Hertz:
+      // k ~ G^(2/3) F^(1/3)) while the bonds do not, which is what tells G from R_B.
+      for (std::size_t l : at) {
+        if (l == 0) continue;
+        const Curve& cu = curves[p][run_index(l)];
+        const double gm = initial_gradient(m.curves[l].displacement_m, m.curves[l].shear_force_N, o.gradient_range_m);
+        const double gs = initial_gradient(cu.displacement_m, cu.shear_force_N, o.gradient_range_m);
+        res[p].push_back(std::log(std::max(1e-12, gs) / std::max(1e-12, gm)));
+      }
+    }
+    return res;
+  };
+  auto mean_of = [&](const std::vector<std::vector<double>>& res) {
+    std::vector<double> v(res[0].size(), 0.0);
+    for (const auto& rp : res)
+      for (std::size_t j = 0; j < v.size(); ++j) v[j] += rp[j] / double(np);
+    return v;
+  };
+  // Every evaluation is kept: (x, residuals per packing).
+  struct Eval {
+    double x[2];
+    std::vector<std::vector<double>> res;
+  };
+  std::vector<Eval> evals;
+  auto evaluate = [&](double a0, double a1) -> const Eval& {
+    const double x[2] = {a0, a1};
+    evals.push_back({{a0, a1}, residuals(x)});
+    return evals.back();
+  };
+  // The affine model r(x) = c + J x fitted by least squares to evaluations [first, end) for packing p
+  // (p = np: the mean over packings), and its least-squares solution x* = argmin |c + J x|.
+  auto affine_solution = [&](std::size_t first, std::size_t p, double out[2]) {
+    const std::size_t m_ = evals.size() - first, nr = evals.front().res[0].size();
+    double cx[2] = {0, 0};
+    for (std::size_t e = first; e < evals.size(); ++e)
+      for (int j = 0; j < 2; ++j) cx[j] += evals[e].x[j] / double(m_);
+    // Per residual component: r = c + j0 (x0 - cx0) + j1 (x1 - cx1) by least squares.
+    double sxx = 0, sxy = 0, syy = 0;
+    for (std::size_t e = first; e < evals.size(); ++e) {
+      const double d0 = evals[e].x[0] - cx[0], d1 = evals[e].x[1] - cx[1];
+      sxx += d0 * d0;
+      sxy += d0 * d1;
+      syy += d1 * d1;
+    }
+    const double det = sxx * syy - sxy * sxy;
+    if (!(det > 0.0)) return false;
+    std::vector<double> c(nr), j0(nr), j1(nr);
+    for (std::size_t j = 0; j < nr; ++j) {
+      double mr = 0, s0 = 0, s1 = 0;
+      auto val = [&](std::size_t e) { return p < np ? evals[e].res[p][j] : mean_of(evals[e].res)[j]; };
+      for (std::size_t e = first; e < evals.size(); ++e) mr += val(e) / double(m_);
+      for (std::size_t e = first; e < evals.size(); ++e) {
+        const double d0 = evals[e].x[0] - cx[0], d1 = evals[e].x[1] - cx[1], y = val(e) - mr;
+        s0 += d0 * y;
+        s1 += d1 * y;
+      }
+      j0[j] = (syy * s0 - sxy * s1) / det;
+      j1[j] = (sxx * s1 - sxy * s0) / det;
+      c[j] = mr;
+    }
+    // Normal equations of |c + J d| in d = x - cx.
+    double A = 0, B = 0, D = 0, g0 = 0, g1 = 0;
+    for (std::size_t j = 0; j < nr; ++j) {
+      A += j0[j] * j0[j];
+      B += j0[j] * j1[j];
+      D += j1[j] * j1[j];
+      g0 += j0[j] * c[j];
+      g1 += j1[j] * c[j];
+    }
+    const double dd = A * D - B * B;
+    if (!(dd > 1e-9 * A * D)) return false;
+    out[0] = cx[0] - (D * g0 - B * g1) / dd;
+    out[1] = cx[1] - (A * g1 - B * g0) / dd;
+    return true;
+  };
+  double x[2] = {std::log(cur.soil.shear_modulus()), std::log(bond_radius_m(cur))};
+  for (int j = 0; j < 2; ++j) x[j] = std::clamp(x[j], lo[j], hi[j]);
+  // Gauss-Newton iterations, each on the triangle x, x + h e_G, x + h e_R (h = 0.1 in ln): the DEM's
+  // residuals carry probe-to-probe noise of about 1 %, so the last iterations' points are then pooled
+  // in one affine fit, whose solution is the answer (and, packing by packing, the per-packing values).
+  const double h = 0.1;
+  std::size_t pooled_from = 0;
+  for (int it = 0; it < o.joint_iterations; ++it) {
+    if (it == std::max(0, o.joint_iterations - 2)) pooled_from = evals.size();  // pool the last two
+    const std::size_t first = evals.size();
+    evaluate(x[0], x[1]);
+    evaluate(x[0] + h, x[1]);
+    evaluate(x[0], x[1] + h);
+    double next[2];
+    if (!affine_solution(first, np, next))
+      throw CalibrationError("steps 1 and 5: the gradient and the peaks do not tell G and R_B apart here");
+    double step[2] = {next[0] - x[0], next[1] - x[1]};
+    const double longest = std::max(std::abs(step[0]), std::abs(step[1]));
+    const double shrink = longest > 0.7 ? 0.7 / longest : 1.0;  // at most a factor 2 per iteration
+    const auto r0 = mean_of(evals[first].res);
+    for (int j = 0; j < 2; ++j) x[j] = std::clamp(x[j] + shrink * step[j], lo[j], hi[j]);
+    r.log.push_back("steps 1+5, iteration " + std::to_string(it + 1) + ": gradient residual " + short_number(r0[0]) +
+                    ", peak residual " + short_number(r0[1]) + " -> G " + short_number(std::exp(x[0])) + " Pa, R_B " + short_number(std::exp(x[1])) +
+                    " m");
+  }
+  double pooled[2];
+  const bool converged = affine_solution(pooled_from, np, pooled);
+  if (converged)
+    for (int j = 0; j < 2; ++j) x[j] = std::clamp(pooled[j], lo[j], hi[j]);
+  const Eval& fin = evaluate(x[0], x[1]);
+  const auto rf = mean_of(fin.res);
+  double worst = 0.0;
+  for (double v : rf) worst = std::max(worst, std::abs(v));
+  for (int j = 0; j < 2; ++j)
+    if ((x[j] <= lo[j] || x[j] >= hi[j]) && worst > 0.05)
+      throw CalibrationError(std::string("steps 1 and 5: the solution runs into the end of the ") +
+                             (j == 0 ? "shear-modulus" : "bond-radius") + " bracket (" + short_number(std::exp(lo[j])) + " ... " +
+                             short_number(std::exp(hi[j])) + "); largest residual " + short_number(worst) + "; widen it or check the data");
+  // Per packing: the same pooled affine fit on that packing's own residuals.
+  std::vector<double> per_g, per_r;
+  for (std::size_t p = 0; p < np; ++p) {
+    double xp[2] = {x[0], x[1]};
+    affine_solution(pooled_from, p, xp);
+    per_g.push_back(std::exp(std::clamp(xp[0], lo[0] - 2.0, hi[0] + 2.0)));
+    per_r.push_back(std::exp(std::clamp(xp[1], lo[1] - 2.0, hi[1] + 2.0)));
+  }
+  set_shear_modulus(cur, std::exp(x[0]));
+  cur.bond.radius = std::exp(x[1]);
+  cur.bond.radius_is_factor = false;
+  r.shear_modulus_Pa = estimate_over_packings(per_g);
+  r.shear_modulus_Pa.value = std::exp(x[0]);
+  r.bond_radius_m = estimate_over_packings(per_r);
+  r.bond_radius_m.value = std::exp(x[1]);
+  r.shear_modulus_fitted = true;
+  r.log.push_back("step 1: shear modulus [Pa] from the gradient " + short_number(g_meas) + " N/m at " + short_number(low.normal_load_N) +
+                  " N: " + short_number(std::exp(x[0])) + "; step 5: bond radius [m] " + short_number(std::exp(x[1])) + " (" +
+                  (o.fit == "one_load" ? "the peak at one load" : "least squares over all loads") + "), jointly after " +
+                  std::to_string(evaluations) + " probes (the last " + std::to_string(evals.size() - 1 - pooled_from) +
+                  " pooled in an affine fit; largest residual there " + short_number(worst) + ")" +
+                  (converged ? "" : " (the pooled fit was singular: the last iterate is kept)"));
+}
+
+void step5_bond_radius(Calibration& k) {
+  const Measured& m = k.measured;
+  const Options& o = k.options;
+  Result& r = k.result;
+  ShearBoxConfig& cur = k.current;
+  const auto& loads = m.normal_loads_N;
+  const std::size_t nl = loads.size(), np = o.seeds.size();
+  const double rmin = o.bond_radius_min_factor * cur.radius_min, rmax = o.bond_radius_max_factor * cur.radius_min;
+  auto apply = [&](double R) {
+    ShearBoxConfig c = cur;
+    c.bond.radius = R;
+    c.bond.radius_is_factor = false;
+    return c;
+  };
+  if (o.fit == "one_load") {
+    const std::size_t at = k.fit_loads().front();
+    auto mismatch = [&](const ShearBoxConfig& c) {
+      const auto pk = k.peaks(c, {loads[at]});
+      std::vector<double> v;
+      for (const auto& p : pk) v.push_back(p[0] / m.peak_shear_force_N[at] - 1.0);
+      return v;
+    };
+    const Search s =
+        search_root(k, "step 5: bond radius [m] matching the peak at " + short_number(loads[at]) + " N", rmin, rmax, apply, mismatch);
+    cur.bond.radius = s.joint;
+    cur.bond.radius_is_factor = false;
+    r.bond_radius_m = estimate_over_packings(s.per_packing);
+    r.bond_radius_m.value = s.joint;
+    return;
+  }
+  // Least squares over all loads: GSL Brent minimiser of the sum of squared relative peak errors in
+  // log R, bracketed by walking downhill from the configured radius (steps of 0.5 in ln R growing by
+  // 1.6) inside [rmin, rmax].
+  std::vector<std::pair<double, std::vector<std::vector<double>>>> seen;
+  auto residuals = [&](double lx) {
+    for (const auto& [x, pk] : seen)
+      if (x == lx) return pk;
+    seen.emplace_back(lx, k.peaks(apply(std::exp(lx)), loads));
+    return seen.back().second;
+  };
+  auto sse_of = [&](const std::vector<std::vector<double>>& pk) {
+    double s = 0.0;
+    for (std::size_t l = 0; l < nl; ++l) {
+      double mp = 0.0;
+      for (std::size_t p = 0; p < np; ++p) mp += pk[p][l] / double(np);
+      s += std::pow(mp / m.peak_shear_force_N[l] - 1.0, 2);
+    }
+    return s;
+  };
+  auto F = [&](double lx) { return sse_of(residuals(lx)); };
+  const double a = std::log(rmin), b = std::log(rmax);
+  const numerics::Bracket br = numerics::bracket_minimum(F, std::clamp(std::log(bond_radius_m(cur)), a, b), 0.5, a, b, 1e-2);
+  if (!br.found)
+    throw CalibrationError("step 5: the squared peak error is smallest at the end of the bond-radius bracket (R_B = " +
+                           short_number(std::exp(br.m)) + " m of " + short_number(rmin) + " ... " + short_number(rmax) +
+                           " m); widen the bracket or check the data");
+  const double lx = numerics::brent_min(F, br.a, br.m, br.b, br.fm, o.tolerance, o.max_iterations);
+  // Per packing: one Gauss-Newton step from the joint minimum with the joint sensitivities.
+  const auto at = residuals(lx);
+  const double h = lx + 0.1 <= b ? 0.1 : -0.1;  // the sensitivity probe stays inside the bracket
+  const auto up = residuals(lx + h);
+  std::vector<double> per;
+  for (std::size_t p = 0; p < np; ++p) {
+    double num_ = 0.0, den = 0.0;
+    for (std::size_t l = 0; l < nl; ++l) {
+      double J = 0.0;
+      for (std::size_t q = 0; q < np; ++q) J += (up[q][l] - at[q][l]) / (h * double(np) * m.peak_shear_force_N[l]);
+      const double res = at[p][l] / m.peak_shear_force_N[l] - 1.0;
+      num_ += J * res;
+      den += J * J;
+    }
+    per.push_back(std::exp(lx - (den > 0.0 ? num_ / den : 0.0)));
+  }
+  cur.bond.radius = std::exp(lx);
+  cur.bond.radius_is_factor = false;
+  r.bond_radius_response.clear();
+  for (const auto& [x, pk] : seen) r.bond_radius_response.push_back({std::exp(x), pk});
+  std::sort(r.bond_radius_response.begin(), r.bond_radius_response.end(),
+            [](const ResponsePoint& u, const ResponsePoint& v) { return u.bond_radius_m < v.bond_radius_m; });
+  r.bond_radius_m = estimate_over_packings(per);
+  r.bond_radius_m.value = cur.bond.radius;
+  r.log.push_back("step 5: bond radius [m] by least squares over all loads: " + short_number(cur.bond.radius) + " after " +
+                  std::to_string(seen.size()) + " probes (sum of squared relative errors " + short_number(sse_of(at)) + ")");
+}
+
+void step6_friction(Calibration& k, const analysis::MohrCoulomb& measured) {
+  const auto& loads = k.measured.normal_loads_N;
+  auto apply = [&](double mu) {
+    ShearBoxConfig c = k.current;
+    c.friction_particle = mu;
+    return c;
+  };
+  auto mismatch = [&](const ShearBoxConfig& c) {
+    const auto pk = k.peaks(c, loads);
+    std::vector<double> v;
+    for (const auto& p : pk) v.push_back(analysis::fit_mohr_coulomb(loads, p, k.options.area_m2).slope / measured.slope - 1.0);
+    return v;
+  };
+  const Search s = search_root(k, "step 6: ball-ball friction from the envelope slope " + short_number(measured.slope), 0.1, 1.5,
+                               apply, mismatch);
+  k.current.friction_particle = s.joint;
+  k.result.friction_fitted = true;
+}
+
+void finish_calibration(Calibration& k) {
+  Result& r = k.result;
+  const auto& loads = k.measured.normal_loads_N;
+  const std::size_t nl = loads.size(), np = k.options.seeds.size();
+  r.friction_particle = k.current.friction_particle;
+  r.simulated_peak_per_packing_N = k.peaks(k.current, loads);
+  r.simulated_peak_N.assign(nl, 0.0);
+  for (std::size_t l = 0; l < nl; ++l)
+    for (std::size_t p = 0; p < np; ++p) r.simulated_peak_N[l] += r.simulated_peak_per_packing_N[p][l] / double(np);
+  r.calibrated = k.current;
+}
+
+}  // namespace dem::calibration

@@ -1,0 +1,215 @@
+// The calibration's steps one at a time (model/calibration/steps.hpp) against the closed form of
+// closed_form_simulator.hpp, where each step's answer is known exactly. Each case names the mistake it
+// would catch.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "calibration/steps.hpp"
+#include "closed_form_simulator.hpp"
+#include "numerics/solvers.hpp"
+
+using namespace dem;
+using namespace dem::calibration;
+using dem::testing::ClosedFormSimulator;
+using dem::testing::measured_from;
+
+namespace {
+constexpr double area = 3.217e-3;  // [m^2]
+const std::vector<double> loads{200, 400, 600};
+const ShearBoxConfig defaults;  // Table 1
+
+// Packings 101 and 102 scatter by +3 % and -3 % (their mean is the truth's), 103 not at all.
+ClosedFormSimulator balanced() {
+  ClosedFormSimulator sim;
+  sim.scatter = [](unsigned seed) { return seed == 101 ? 0.03 : seed == 102 ? -0.03 : 0.0; };
+  return sim;
+}
+Options options(std::vector<unsigned> seeds = {101, 102}) {
+  Options o;
+  o.seeds = std::move(seeds);
+  o.area_m2 = area;
+  o.tolerance = 1e-6;  // the closed form is smooth: the steps must then hit it closely
+  o.max_iterations = 100;
+  return o;
+}
+ShearBoxConfig truth_with(double bond_radius, double G = 2.88e6, double mu = 0.6) {
+  ShearBoxConfig t;
+  t.seed = 0;  // no scatter
+  t.shear_distance = 8e-3;
+  t.bond.radius = bond_radius;
+  set_shear_modulus(t, G);
+  t.friction_particle = mu;
+  return t;
+}
+}  // namespace
+
+TEST_CASE("1-D solvers: Brent root and minimum, downhill bracketing", "[validation]") {
+  // Root of x^2 - 2 on [0, 2]: sqrt 2 (kills a solver that returns the midpoint or an end).
+  const auto f = [](double x) { return x * x - 2.0; };
+  const auto root = numerics::brent_root(f, 0.0, 2.0, f(0.0), f(2.0), 1e-10, 100);
+  REQUIRE(root);
+  CHECK(*root == Approx(std::sqrt(2.0)).epsilon(1e-9));
+  CHECK_FALSE(numerics::brent_root(f, 2.0, 3.0, f(2.0), f(3.0), 1e-10, 100));  // no sign change: no root
+  CHECK(*numerics::brent_root(f, std::sqrt(2.0), 3.0, 0.0, f(3.0), 1e-10, 100) == std::sqrt(2.0));  // a known end
+  // Minimum of (x - 1)^2 + 1 from inside [-2, 3].
+  const auto g = [](double x) { return (x - 1.0) * (x - 1.0) + 1.0; };
+  CHECK(numerics::brent_min(g, -2.0, 0.0, 3.0, g(0.0), 1e-8, 100) == Approx(1.0).epsilon(1e-6));
+  // Bracketing from x0 = -4 towards the minimum at 1, uphill start included (step in the wrong direction).
+  for (double step : {0.5, -0.5}) {
+    const auto b = numerics::bracket_minimum(g, -4.0, step, -5.0, 5.0, 1e-3);
+    INFO("step " << step);
+    CHECK(b.found);
+    CHECK(b.a < 1.0);
+    CHECK(b.b > 1.0);
+    CHECK(g(b.m) < g(b.a));
+    CHECK(g(b.m) < g(b.b));
+  }
+  // Still falling at the end of [0, 3]: not found, and m is that end.
+  const auto falling = numerics::bracket_minimum([](double x) { return -x; }, 0.0, 0.5, 0.0, 3.0, 1e-3);
+  CHECK_FALSE(falling.found);
+  CHECK(falling.m == 3.0);
+}
+
+TEST_CASE("calibration start: the probes settle at the base stiffness; bad data refused", "[validation]") {
+  auto sim = balanced();
+  ShearBoxConfig base;
+  const Measured m = measured_from(sim, truth_with(1.5e-3), loads, true);
+  const Options o = options();
+  // Kills settling every probe at its own G (then no two probes share a packing).
+  CHECK(begin_calibration(m, base, o, sim).current.settle_shear_modulus == Approx(base.soil.shear_modulus()));
+  Measured odd = m;
+  odd.curves.pop_back();
+  CHECK_THROWS_WITH(begin_calibration(odd, base, o, sim), Catch::Contains("2 curves for 3 loads"));
+  Options bad = o;
+  bad.fit = "two_loads";
+  CHECK_THROWS_WITH(begin_calibration(m, base, bad, sim), Catch::Contains("\"two_loads\" is not allowed"));
+}
+
+TEST_CASE("step 2: tau_c is the measured cohesion and sigma_c twice it", "[validation]") {
+  // Peaks on the line c A + N tan(phi): the cohesion is c exactly (kills the intercept in N instead of
+  // Pa, a wrong area, sigma_c = tau_c).
+  auto sim = balanced();
+  Measured m;
+  m.normal_loads_N = loads;
+  for (double L : loads) m.peak_shear_force_N.push_back(12e3 * area + 0.7 * L);
+  Calibration k = begin_calibration(m, defaults, options(), sim);
+  const auto mc = step2_bond_strengths(k);
+  CHECK(mc.slope == Approx(0.7));
+  CHECK(k.current.bond.shear_strength == Approx(12e3));
+  CHECK(k.current.bond.normal_strength == Approx(24e3));
+  CHECK(k.result.bond_shear_strength_Pa == Approx(12e3));
+  // "configured": the base's strengths stay.
+  Options o = options();
+  o.bond_strength = "configured";
+  ShearBoxConfig base;
+  base.bond.shear_strength = 5e3;
+  base.bond.normal_strength = 7e3;
+  Calibration kept = begin_calibration(m, base, o, sim);
+  step2_bond_strengths(kept);
+  CHECK(kept.current.bond.shear_strength == 5e3);
+  CHECK(kept.current.bond.normal_strength == 7e3);
+  // A negative cohesion cannot make bonds.
+  for (auto& p : m.peak_shear_force_N) p -= 60.0;
+  Calibration neg = begin_calibration(m, defaults, options(), sim);
+  CHECK_THROWS_WITH(step2_bond_strengths(neg), Catch::Contains("bonds need a positive cohesion"));
+}
+
+TEST_CASE("step 4: bond stiffness tau_c / du, du averaged over the packings", "[validation]") {
+  // du 1.0, 0.9 and 0.8 mm on the three packings: the mean 0.9 mm (kills the first packing's du only,
+  // or the sphere radius in place of the contact radius: 2 x 3 mm - 7 mm < 0).
+  auto sim = balanced();
+  sim.stretch_allowance = [](unsigned seed) { return 1e-3 - 1e-4 * double(seed - 101); };
+  ShearBoxConfig base;
+  base.bond.shear_strength = 9e3;
+  const Measured m = measured_from(sim, truth_with(1.5e-3), loads, false);
+  Calibration k = begin_calibration(m, base, options({101, 102, 103}), sim);
+  step4_bond_stiffness(k);
+  CHECK(k.result.stretch_allowance_m == Approx(0.9e-3));
+  CHECK(k.current.bond.normal_stiffness == Approx(9e3 / 0.9e-3));
+  CHECK(k.current.bond.shear_stiffness == Approx(9e3 / 0.9e-3));
+}
+
+TEST_CASE("step 5 at one load: the root of the peak mismatch", "[validation]") {
+  // Packings' mean scatter 0 and the truth's 0: the joint root is the truth's radius; each packing's
+  // own root is sqrt((P / (1 + e_s) - c0 - tan(phi) L) / b), found by one Newton step from the joint root.
+  auto sim = balanced();
+  const double R = 1.7e-3;
+  const Measured m = measured_from(sim, truth_with(R), loads, false);
+  Options o = options();
+  o.fit = "one_load";
+  o.fit_load_N = 400;
+  ShearBoxConfig base;  // R_B given as a factor of the smaller radius: the result must be in metres
+  base.bond.radius = 0.6;
+  base.bond.radius_is_factor = true;
+  Calibration k = begin_calibration(m, base, o, sim);
+  step5_bond_radius(k);
+  CHECK(k.current.bond.radius == Approx(R).epsilon(1e-5));
+  CHECK_FALSE(k.current.bond.radius_is_factor);  // kills a radius in metres left flagged as a factor
+  const double P = m.peak_shear_force_N[1], cst = ClosedFormSimulator::c0 + 0.5 * 0.6 * 400.0;
+  REQUIRE(k.result.bond_radius_m.per_packing.size() == 2);
+  for (std::size_t p = 0; p < 2; ++p) {
+    const double e = p == 0 ? 0.03 : -0.03;
+    CHECK(k.result.bond_radius_m.per_packing[p] ==
+          Approx(std::sqrt((P / (1.0 + e) - cst) / ClosedFormSimulator::b_bond)).epsilon(0.01));
+  }
+  CHECK(k.result.bond_radius_m.lo < R);
+  CHECK(k.result.bond_radius_m.hi > R);
+  finish_calibration(k);
+  for (std::size_t l = 0; l < loads.size(); ++l) CHECK(k.result.simulated_peak_N[l] == Approx(m.peak_shear_force_N[l]).epsilon(1e-4));
+  // A load that was not measured is refused by name.
+  o.fit_load_N = 500;
+  Calibration wrong = begin_calibration(m, base, o, sim);
+  CHECK_THROWS_WITH(step5_bond_radius(wrong), Catch::Contains("the fit load 500 N is not a measured load"));
+}
+
+TEST_CASE("step 5 by least squares: the minimum of the squared peak errors over the loads", "[validation]") {
+  auto sim = balanced();
+  const double R = 2.3e-3;
+  const Measured m = measured_from(sim, truth_with(R), loads, false);
+  Calibration k = begin_calibration(m, defaults, options(), sim);
+  step5_bond_radius(k);
+  CHECK(k.current.bond.radius == Approx(R).epsilon(1e-4));
+  // Every probe is kept by radius, and the data's own radius is among the probed range.
+  REQUIRE(k.result.bond_radius_response.size() >= 3);
+  CHECK(k.result.bond_radius_response.front().bond_radius_m < R);
+  CHECK(k.result.bond_radius_response.back().bond_radius_m > R);
+}
+
+TEST_CASE("steps 1 and 5 jointly: G from the gradient and R_B from the peaks", "[validation]") {
+  // The gradient depends on G only and the peak on R_B only: Gauss-Newton in (ln G, ln R_B) must land
+  // on both (kills E taken for G, the Jacobian's columns swapped, the residuals of one load only).
+  auto sim = balanced();
+  const double G = 4.1e6, R = 1.9e-3;
+  const Measured m = measured_from(sim, truth_with(R, G), loads, true);
+  for (const std::string fit : {"least_squares", "one_load"}) {
+    INFO(fit);
+    Options o = options();
+    o.fit = fit;
+    ShearBoxConfig base;
+    base.shear_distance = 8e-3;
+    Calibration k = begin_calibration(m, base, o, sim);
+    steps1_and_5_jointly(k);
+    CHECK(k.result.shear_modulus_fitted);
+    CHECK(k.current.soil.shear_modulus() == Approx(G).epsilon(0.01));
+    CHECK(k.current.bond.radius == Approx(R).epsilon(0.01));
+    CHECK(k.result.shear_modulus_Pa.lo < G);
+    CHECK(k.result.shear_modulus_Pa.hi > G);
+    CHECK(k.current.soil.poisson_ratio == base.soil.poisson_ratio);  // G moved with nu held
+  }
+  // Without curves the joint step cannot run.
+  Calibration none = begin_calibration(measured_from(sim, truth_with(R, G), loads, false), defaults, options(), sim);
+  CHECK_THROWS_WITH(steps1_and_5_jointly(none), Catch::Contains("need the measured curves"));
+}
+
+TEST_CASE("step 6: the ball-ball friction whose envelope slope matches the measured one", "[validation]") {
+  // Slope of the envelope = tan_phi_per_mu mu (1 + e_s): the root is the truth's mu exactly.
+  auto sim = balanced();
+  const Measured m = measured_from(sim, truth_with(1.5e-3, 2.88e6, 0.83), loads, false);
+  Options o = options();
+  Calibration k = begin_calibration(m, defaults, o, sim);
+  const auto mc = analysis::fit_mohr_coulomb(loads, m.peak_shear_force_N, area);
+  step6_friction(k, mc);
+  CHECK(k.result.friction_fitted);
+  CHECK(k.current.friction_particle == Approx(0.83).epsilon(1e-5));
+}
