@@ -1,7 +1,7 @@
-add_executable(shearbox shearbox.cpp commands/run_folder.cpp commands/verify.cpp commands/impact.cpp commands/series.cpp commands/calibrate.cpp commands/synth.cpp
+add_executable(shearbox shearbox.cpp commands/verify.cpp commands/impact.cpp commands/series.cpp commands/calibrate.cpp commands/synth.cpp
                commands/diagnose.cpp)
 target_include_directories(shearbox PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shearbox PRIVATE dem_verification dem_io dem_generated CLI11::CLI11)
+target_link_libraries(shearbox PRIVATE dem_verification dem_runs dem_generated CLI11::CLI11)
 add_dependencies(shearbox dem_version_header)
 set_target_properties(shearbox PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

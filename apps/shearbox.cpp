@@ -9,6 +9,19 @@
 #include "commands/commands.hpp"
 #include "version.hpp"
 
+namespace shearbox {
+namespace {
+std::atomic<bool> stop_requested{false};
+extern "C" void request_stop(int) { stop_requested.store(true); }
+}  // namespace
+const std::atomic<bool>* stop_on_signals() {
+  stop_requested.store(false);
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  return &stop_requested;
+}
+}  // namespace shearbox
+
 int main(int argc, char** argv) {
   CLI::App app{"shearbox: bonded-sphere DEM of the soil direct shear test (Kotrocz & Kerenyi 2016)"};
   app.require_subcommand(0, 1);

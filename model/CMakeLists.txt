@@ -5,7 +5,8 @@
 #   dem_workflows  what is computed from many tests: the test runner, the 1-D solvers, peaks and Mohr-Coulomb,
 #                  calibration, diagnosis (GSL)
 #   dem_io         files and formats: the parameter table, TOML, CSV, JSON, VTK, checkpoints, the journal
-# No file format and no command line below dem_io.
+#   dem_runs       run folders: locks and staging, the series with its checkpoints, outputs and figures
+# No file format and no command line below dem_io; no command line anywhere in model/.
 add_library(dem_core
   materials/materials.cpp
   particles/particles.cpp
@@ -30,6 +31,7 @@ add_library(dem_workflows
   runner/test_runner.cpp
   numerics/solvers.cpp
   analysis/mohr_coulomb.cpp
+  analysis/series_peaks.cpp
   calibration/calibration.cpp
   calibration/steps.cpp
   diagnosis/diagnosis.cpp
@@ -46,3 +48,15 @@ add_library(dem_io
   io/measured_data.cpp
 )
 target_link_libraries(dem_io PUBLIC dem_workflows tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
+
+if(NOT SHEARBOX_FUZZ)  # the fuzz build has the input readers only
+  add_library(dem_runs
+    runs/run_folder.cpp
+    runs/gnuplot.cpp
+    runs/series.cpp
+    runs/calibration_run.cpp
+    runs/diagnosis_run.cpp
+  )
+  target_link_libraries(dem_runs PUBLIC dem_io PRIVATE dem_generated)
+  add_dependencies(dem_runs dem_version_header)
+endif()

@@ -2,8 +2,8 @@
 """Fails when a file includes a project header of a higher layer (the layers of model/CMakeLists.txt).
 
 Layers, bottom up: core physics (model/core ... model/integrate) < rig (model/experiments) <
-workflows (model/runner, numerics, analysis, calibration, diagnosis) and the verification catalogue < io (model/io) <
-the tests and benchmarks < the command line (apps/). A header is named by its path under model/ (or,
+workflows (model/runner, numerics, analysis, calibration, diagnosis) and the verification catalogue <
+io (model/io) < run folders (model/runs) < the tests and benchmarks < the command line (apps/). A header is named by its path under model/ (or,
 inside apps/, under apps/). Usage: check_layers.py REPO_ROOT
 """
 import pathlib
@@ -16,10 +16,11 @@ LAYERS = {
     **{d: 2 for d in ("runner", "numerics", "analysis", "calibration", "diagnosis")},
     "catalogue": 2,
     "io": 3,
-    "tests": 4,
-    "apps": 5,
+    "runs": 4,
+    "tests": 5,
+    "apps": 6,
 }
-NAMES = {0: "core physics", 1: "rig", 2: "workflows", 3: "io", 4: "tests and benchmarks", 5: "apps"}
+NAMES = {0: "core physics", 1: "rig", 2: "workflows", 3: "io", 4: "run folders", 5: "tests and benchmarks", 6: "apps"}
 
 
 def layer_of_file(rel):
@@ -37,7 +38,7 @@ def layer_of_file(rel):
 
 def layer_of_header(name):
     first = name.split("/")[0]
-    if first == "commands" or name in ("paper_reference.hpp",):
+    if first == "commands" or name in ("paper_reference.hpp", "version.hpp"):
         return LAYERS["apps"] if first == "commands" else LAYERS["io"]
     if first == "catalogue":
         return LAYERS["catalogue"]

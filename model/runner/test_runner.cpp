@@ -64,13 +64,6 @@ void TestRunner::settle_missing(const std::vector<ShearBoxConfig>& packings, con
   for (std::size_t k = 0; k < missing.size(); ++k) cache_.emplace_back(settle_key(packings[missing[k]]), std::move(fresh[k]));
 }
 
-std::vector<Sample> TestRunner::samples(const std::vector<ShearBoxConfig>& packings) {
-  settle_missing(packings, std::vector<bool>(packings.size(), true));
-  std::vector<Sample> out;
-  for (const auto& c : packings) out.push_back(sample(c));
-  return out;
-}
-
 std::vector<std::exception_ptr> TestRunner::for_each(std::size_t n, const std::function<void(std::size_t)>& job) const {
   return run_jobs(threads_, n, job);
 }

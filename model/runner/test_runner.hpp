@@ -2,8 +2,8 @@
 // The one way the workflows run shear tests: a Simulator turns (packing configurations, loads) into
 // recorded curves; TestRunner does it on the project's thread pool (core/parallel.hpp, run_jobs), keeps
 // every settled sample it has prepared, and asks an optional store (the commands' probe journal) for
-// tests run before. calibrate, diagnose and synth shear through it; series prepares its samples through
-// it and runs its checkpointed tests on its threads (for_each).
+// tests run before. calibrate, diagnose and synth shear through it; series runs its samples and its
+// checkpointed tests on the runner's threads (for_each).
 #include <atomic>
 #include <cstddef>
 #include <exception>
@@ -53,8 +53,6 @@ class TestRunner : public Simulator {
   using Progress = std::function<void(std::size_t done, std::size_t batch, double elapsed_s, std::size_t before)>;
   void set_progress(Progress p) { progress_ = std::move(p); }
   Sample sample(const ShearBoxConfig& c) override;
-  // The prepared samples of several packings, the ones not settled before settled side by side.
-  std::vector<Sample> samples(const std::vector<ShearBoxConfig>& packings);
   std::vector<std::vector<Curve>> shear(const std::vector<ShearBoxConfig>& packings,
                                         const std::vector<double>& loads) override;
   // job(k) for k in [0, n) on the runner's threads, each to its end; the exception of every job that

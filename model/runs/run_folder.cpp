@@ -1,4 +1,4 @@
-#include "commands/run_folder.hpp"
+#include "runs/run_folder.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -13,7 +13,7 @@
 
 namespace fs = std::filesystem;
 
-namespace shearbox {
+namespace dem::runs {
 
 namespace {
 const char* lock_name = ".shearbox.lock";
@@ -97,4 +97,4 @@ RunFolder::~RunFolder() {
   if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the lock
 }
 
-}  // namespace shearbox
+}  // namespace dem::runs

@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <string>
 
-namespace shearbox {
+namespace dem::runs {
 
 class RunFolder {
  public:
@@ -40,4 +40,4 @@ class RunFolder {
   int lock_fd_ = -1;
 };
 
-}  // namespace shearbox
+}  // namespace dem::runs

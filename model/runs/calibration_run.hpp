@@ -1,0 +1,50 @@
+#pragma once
+// `shearbox calibrate` as a run (docs/calibration.md): the measured data read and checked, the
+// calibration (calibration/calibration.hpp) on the test runner with the probe journal in OUT/probes, the
+// leave-one-load-out predictions, and OUT/calibrated.toml, OUT/summary.json and OUT/command.json.
+// The same command again on its folder, or --resume DIR, continues from the journal.
+#include <atomic>
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "calibration/calibration.hpp"
+#include "io/shear_config.hpp"
+#include "runs/run.hpp"
+
+namespace dem::runs {
+
+// The options of `shearbox calibrate` (its command.json holds the ones marked *).
+struct CalibrateOptions {
+  std::string measured, config;                               // * --measured, --config
+  std::vector<std::string> sets;                              // * --set
+  std::string fit = "least_squares", bond_strength = "cohesion";  // * --fit, --bond-strength
+  double fit_load = 0.0;                                      // * --fit-load
+  int packings = 2;                                           // * --packings
+  bool fit_friction = false, leave_one_out = true;            // * --fit-friction, --no-leave-one-out
+  std::string out, resume;                                    // --out, --resume
+  bool overwrite = false, force = false;                      // --overwrite, --force
+};
+
+struct CalibrationRun {
+  CalibrateOptions options;  // as run (with --resume: as first given)
+  io::SeriesConfig base;
+  calibration::Measured measured;
+  calibration::Options calibration_options;
+  calibration::Result result;
+  // Leave one load out, per load: the relative error of the held-out peak, the bond radius without
+  // it, and how that radius was found.
+  std::vector<double> loo_error, loo_radius;
+  std::vector<std::string> loo_how;
+  std::size_t tests_run = 0, tests_from_journal = 0;
+  std::filesystem::path folder;  // empty without --out
+};
+
+// Throws io::ConfigError before any work, Interrupted (the message says how to continue) or RunFailed.
+CalibrationRun run_calibration(CalibrateOptions o, const std::atomic<bool>* stop, const Say& say);
+
+// The steps' log and the report in the layout of the paper's Tables 1-3.
+std::string calibration_report(const CalibrationRun& r);
+
+}  // namespace dem::runs

@@ -1,0 +1,32 @@
+#pragma once
+// `shearbox diagnose` as a run (docs/diagnosis.md): where the frozen base model departs from measured
+// curves, which catalogue effect explains it (diagnosis/diagnosis.hpp), and the gain on held-out data
+// or leave-one-load-out. Every shear test is kept in a probe journal (WORK/probes), so the same command
+// again after an interruption reuses the finished tests. Writes the JSON, a report and the residuals
+// (CSV and figure) beside it.
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "diagnosis/diagnosis.hpp"
+#include "runs/run.hpp"
+
+namespace dem::runs {
+
+struct DiagnoseOptions {
+  std::string measured, check, config, json_out, work;  // --measured, --check, --config, --json, --work
+  std::vector<std::string> sets;                        // --set
+  int packings = 4;                                     // --packings
+  bool force = false;                                   // --force
+};
+
+struct DiagnosisRun {
+  diagnosis::Result result;
+  std::string report;  // as written to <json stem>_report.txt
+  std::string files;   // what was written, for the console
+};
+
+// Throws io::ConfigError before any work, Interrupted (the message says how to continue) or RunFailed.
+DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* stop, const Say& say);
+
+}  // namespace dem::runs
