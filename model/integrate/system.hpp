@@ -23,9 +23,14 @@ struct StateCodec;  // saves and restores a System bit for bit (model/io/state_c
 }
 
 struct Settings {
+  // Integration
   double dt = 1e-5;               // time step [s]
-  Vec3 gravity = Vec3::Zero();    // [m/s^2]
   double skin = 0.0;              // Verlet skin [m]; 0 = 0.2 x the smallest radius
+  // dt above 0.2 x the smallest Rayleigh time is refused at initialise unless allowed (tests that
+  // impose the motion instead of integrating it allow it).
+  bool allow_large_dt = false;
+  // Physics
+  Vec3 gravity = Vec3::Zero();    // [m/s^2]
   double viscous_damping = 0.0;   // background damping rate c [1/s]: F -= c m v, T -= c I w (off by default)
   bool particle_contacts = true;  // Hertz-Mindlin between particles (tests of bonds alone switch it off)
   // Rolling resistance between particles, Ai et al. (2011) type A (constant directional torque, the
@@ -40,19 +45,16 @@ struct Settings {
   // stops only where one sphere has passed into the other (a particle tunnelling, a numerical failure);
   // Hertz's law has left its small-strain range long before, which the runs report (max_overlap_ratio):
   // the paper's soft spheres (G = 2.88 MPa) reach overlaps of 0.8-1.0 of the smaller radius at 600 N,
-  // at contact forces of only ~20 N (docs/reliability.md, guards during a run). Sphere-wall overlaps stop at min(1, this) x the
-  // radius: a centre through a wall.
+  // at contact forces of only ~20 N (docs/reliability.md, guards during a run). Sphere-wall overlaps
+  // stop at min(1, this) x the radius: a centre through a wall.
   std::uint64_t guard_interval = 100;
   double max_overlap_fraction = 2.0;
   // Energy audit: the run stops when the energy (kinetic + gravity and constant-load potential +
   // Hertz normal and bond strain energy) exceeds its value at the first check plus the work the walls
-  // and prescribed particles did on the free particles by more than this fraction of the energy scale (largest kinetic + elastic
-  // energy seen, plus the absolute wall work). Contacts and friction only dissipate, so a gain means
-  // an unstable integration (dt too large) or a bug. 0 disables it.
+  // and prescribed particles did on the free particles by more than this fraction of the energy scale
+  // (largest kinetic + elastic energy seen, plus the absolute wall work). Contacts and friction only
+  // dissipate, so a gain means an unstable integration (dt too large) or a bug. 0 disables it.
   double max_energy_gain = 0.25;
-  // dt above 0.2 x the smallest Rayleigh time is refused at initialise unless allowed (tests that
-  // impose the motion instead of integrating it allow it).
-  bool allow_large_dt = false;
 };
 
 // A guard stopped the simulation; the message names the step, the particle or contact and the quantity.
