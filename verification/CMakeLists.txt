@@ -5,9 +5,10 @@ add_library(dem_verification
   catalogue/integrator_cases.cpp
   catalogue/system_cases.cpp
   catalogue/bond_cases.cpp
+  catalogue/report.cpp
 )
 target_include_directories(dem_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dem_verification PUBLIC dem_rig)
+target_link_libraries(dem_verification PUBLIC dem_rig PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(verification_tests
   tests/main.cpp

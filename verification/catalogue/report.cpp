@@ -1,0 +1,118 @@
+#include "catalogue/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "contact/registry.hpp"
+#include "core/text.hpp"
+
+namespace dem::verification {
+
+namespace {
+const char* short_kind(Tolerance k) {
+  return k == Tolerance::relative ? "rel" : (k == Tolerance::absolute ? "abs" : "min");
+}
+const char* kind_name(Tolerance k) {
+  switch (k) {
+    case Tolerance::relative: return "relative";
+    case Tolerance::absolute: return "absolute";
+    case Tolerance::at_least: return "at_least";
+  }
+  return "?";
+}
+std::string escaped(const std::string& text) {
+  std::string q;
+  for (char c : text) q += (c == '|') ? std::string("\\|") : std::string(1, c);
+  return q;
+}
+}  // namespace
+
+int report_law(const AnyLaw& law, const std::string& law_name, const std::vector<std::string>& groups,
+               ReportFormat format, const std::function<void(const std::string&)>& write) {
+  nlohmann::json cases = nlohmann::json::array();
+  int failed = 0, total = 0;
+  if (format == ReportFormat::markdown)
+    write("| case | quantity | expected | measured | error | tolerance | pass |\n|---|---|---|---|---|---|---|\n");
+  else if (format == ReportFormat::table)
+    write(formatted("%-44s %-46s %13s %13s %10s %10s %-8s %s\n", "case", "quantity", "expected", "measured", "error",
+                    "tolerance", "kind", "pass"));
+  for (const Group& g : catalogue()) {
+    if (!groups.empty() && std::find(groups.begin(), groups.end(), g.name) == groups.end()) continue;
+    for (const CaseResult& r : g.run(law)) {
+      ++total;
+      failed += !r.pass;
+      if (format == ReportFormat::json) {
+        cases.push_back({{"name", r.name},
+                         {"group", g.name},
+                         {"quantity", r.quantity},
+                         {"expected", r.expected},
+                         {"measured", std::isfinite(r.measured) ? nlohmann::json(r.measured) : nlohmann::json()},
+                         {"error", std::isfinite(r.error) ? nlohmann::json(r.error) : nlohmann::json()},
+                         {"tolerance", r.tolerance},
+                         {"tolerance_kind", kind_name(r.kind)},
+                         {"pass", r.pass}});
+      } else if (format == ReportFormat::markdown) {
+        write(formatted("| %s | %s | %.6g | %.6g | %.3g | %.3g %s | %s |\n", r.name.c_str(), escaped(r.quantity).c_str(),
+                        r.expected, r.measured, r.error, r.tolerance, short_kind(r.kind), r.pass ? "yes" : "**NO**"));
+      } else {
+        write(formatted("%-44s %-46s %13.6g %13.6g %10.3g %10.3g %-8s %s\n", r.name.c_str(),
+                        r.quantity.substr(0, 46).c_str(), r.expected, r.measured, r.error, r.tolerance, kind_name(r.kind),
+                        r.pass ? "yes" : "NO"));
+      }
+    }
+  }
+  if (format == ReportFormat::json)
+    write(nlohmann::json{{"law", law_name}, {"cases", cases}, {"passed", total - failed}, {"failed", failed}}.dump(2) + "\n");
+  else
+    write(formatted("\nlaw %s: %d passed, %d failed\n", law_name.c_str(), total - failed, failed));
+  return failed;
+}
+
+int report_all_laws_markdown(const std::function<void(const std::string&)>& write) {
+  const auto names = law_names();
+  std::vector<std::vector<std::pair<std::string, CaseResult>>> per_law;  // (group, result) per law
+  std::vector<int> failed(names.size(), 0);
+  for (std::size_t l = 0; l < names.size(); ++l) {
+    const auto law = make_law(names[l]);
+    per_law.emplace_back();
+    for (const Group& g : catalogue())
+      for (const CaseResult& r : g.run(*law)) {
+        per_law.back().emplace_back(g.name, r);
+        failed[l] += !r.pass;
+      }
+  }
+  std::string t = "| case | quantity | expected | tolerance |";
+  for (const auto& n : names) t += " `" + n + "`: measured (error) |";
+  t += "\n|---|---|---|---|";
+  for (std::size_t l = 0; l < names.size(); ++l) t += "---|";
+  t += "\n";
+  const auto& first = per_law.front();
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    const CaseResult& r = first[k].second;
+    t += formatted("| %s | %s | %.6g | %.3g %s |", r.name.c_str(), escaped(r.quantity).c_str(), r.expected, r.tolerance,
+                   short_kind(r.kind));
+    for (std::size_t l = 0; l < names.size(); ++l) {
+      const bool same = k < per_law[l].size() && per_law[l][k].second.name == r.name;
+      if (!same) {
+        t += " (not run) |";
+        continue;
+      }
+      const CaseResult& m = per_law[l][k].second;
+      t += formatted(" %.6g (%.3g)%s |", m.measured, m.error, m.pass ? "" : " **FAIL**");
+    }
+    t += "\n";
+  }
+  t += "\n";
+  int any = 0;
+  for (std::size_t l = 0; l < names.size(); ++l) {
+    t += formatted("%slaw `%s`: %zu passed, %d failed", l ? "; " : "", names[l].c_str(), per_law[l].size() - failed[l],
+                   failed[l]);
+    any += failed[l];
+  }
+  write(t + "\n");
+  return any;
+}
+
+}  // namespace dem::verification
