@@ -38,6 +38,7 @@ if(SHEARBOX_FUZZ)
 endif()
 
 include(cmake/generated_headers.cmake)
+include(cmake/discover_tests.cmake)
 add_subdirectory(model)
 add_subdirectory(verification)
 add_subdirectory(apps)

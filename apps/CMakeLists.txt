@@ -24,6 +24,7 @@ function(add_rejection_tests command prefix)
     add_test(NAME cli.${prefix}_${name}
       COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -DCOMMAND=${command} -DSET=${set}
               -DPATTERN=${pattern} -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/expect_rejection.cmake)
+    set_tests_properties(cli.${prefix}_${name} PROPERTIES LABELS "verification;fast")
   endforeach()
 endfunction()
 
@@ -54,7 +55,7 @@ add_rejection_tests(check check_rejects
 add_test(NAME cli.unknown_option COMMAND shearbox verify --no-such-option)
 set_tests_properties(cli.unknown_option PROPERTIES WILL_FAIL TRUE)
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
-set_tests_properties(${cli_tests} PROPERTIES LABELS verification)
+set_tests_properties(${cli_tests} PROPERTIES LABELS "verification;fast")
 
 # `shearbox calibrate` refuses bad measured files before any simulation, naming the line and the problem.
 foreach(bad "missing_value|:3: 1 value\\(s\\), the header has 2 columns" "one_load|:[0-9]+: 1 normal load\\(s\\)"
@@ -66,7 +67,7 @@ foreach(bad "missing_value|:3: 1 value\\(s\\), the header has 2 columns" "one_lo
   list(GET parts 1 pattern)
   add_test(NAME cli.calibrate_rejects_${name}
     COMMAND shearbox calibrate --measured ${PROJECT_SOURCE_DIR}/verification/corpus/measured/${name}.csv)
-  set_tests_properties(cli.calibrate_rejects_${name} PROPERTIES LABELS validation
+  set_tests_properties(cli.calibrate_rejects_${name} PROPERTIES LABELS "validation;fast"
                        PASS_REGULAR_EXPRESSION "${name}.csv${pattern}")
 endforeach()
 
@@ -84,7 +85,7 @@ function(add_exit_tests prefix)
     add_test(NAME cli.${prefix}_${name}
       COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> "-DARGS=${args}" -DCODE=${code} "-DPATTERN=${pattern}"
               -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/exit_tests/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/expect_exit.cmake)
-    set_tests_properties(cli.${prefix}_${name} PROPERTIES LABELS "verification;reliability")
+    set_tests_properties(cli.${prefix}_${name} PROPERTIES LABELS "verification;reliability;fast")
   endforeach()
 endfunction()
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/exit_tests/a_file "not a folder\n")
@@ -135,10 +136,10 @@ add_rejection_tests(check check_rejects
 add_test(NAME cli.configuration_reference_up_to_date
   COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -DDOC=${PROJECT_SOURCE_DIR}/docs/configuration.md
           -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/reference_up_to_date.cmake)
-set_tests_properties(cli.configuration_reference_up_to_date PROPERTIES LABELS verification)
+set_tests_properties(cli.configuration_reference_up_to_date PROPERTIES LABELS "verification;fast")
 # The verification table in docs/ is the catalogue's own output (label docs: the sanitizer build,
 # whose round-off may differ in the last digits, does not run it).
 add_test(NAME docs.verification_table_up_to_date
   COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -DDOC=${PROJECT_SOURCE_DIR}/docs/verification.md
           -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/verification_table_up_to_date.cmake)
-set_tests_properties(docs.verification_table_up_to_date PROPERTIES LABELS docs)
+set_tests_properties(docs.verification_table_up_to_date PROPERTIES LABELS "docs;fast")

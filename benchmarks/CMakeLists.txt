@@ -6,7 +6,7 @@ set_target_properties(dem_benchmarks PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE
 # The smoke run: every kernel and the small whole-step workloads once, briefly; no timing is asserted.
 add_test(NAME benchmarks.smoke
   COMMAND dem_benchmarks "--benchmark_filter=^BM_(Contact|Bond|Neighbour|DenseStep/1000/)" --benchmark_min_time=0.01)
-set_tests_properties(benchmarks.smoke PROPERTIES LABELS benchmark-smoke)
+set_tests_properties(benchmarks.smoke PROPERTIES LABELS "benchmark-smoke;medium")
 
 # The peer race (benchmarks/peers/race.sh): our side, reading and writing LAMMPS data files.
 add_executable(race_ours peers/race_ours.cpp)

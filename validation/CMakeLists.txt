@@ -13,12 +13,12 @@ add_executable(validation_tests
 target_link_libraries(validation_tests PRIVATE dem_io dem_generated Catch2::Catch2)
 target_compile_definitions(validation_tests PRIVATE SHEARBOX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 include(Catch)
-catch_discover_tests(validation_tests TEST_SPEC "[validation]~[synthetic]~[twin]" PROPERTIES LABELS validation)
+discover_tests(validation_tests validation_cases "[validation]~[synthetic]~[twin]" validation medium)
 # The synthetic-truth calibration (docs/calibration.md): the longest validation test, on its own with its time limit.
 add_test(NAME "calibration: synthetic truth recovered from DEM curves"
          COMMAND validation_tests "[synthetic]" --durations yes)
 set_tests_properties("calibration: synthetic truth recovered from DEM curves" PROPERTIES
-                     LABELS "validation;synthetic" TIMEOUT 3000)
+                     LABELS "validation;synthetic;nightly" TIMEOUT 3000)
 # The twin experiments of the diagnosis: 20 draws with hidden effects. The diagnosis is blocked on this
 # gate (docs/diagnosis.md: 17-18 of 20 named, parameters within 20 % in too few draws on the reduced
 # specimen), so it is not part of the default test set, unchanged, until it passes:
@@ -28,11 +28,11 @@ if(SHEARBOX_BLOCKED_GATES)
   add_test(NAME "diagnose: twin experiments find the hidden effect"
            COMMAND validation_tests "[twin]" --durations yes)
   set_tests_properties("diagnose: twin experiments find the hidden effect" PROPERTIES
-                       LABELS "validation;twin" TIMEOUT 3000)
+                       LABELS "validation;twin;nightly" TIMEOUT 3000)
 endif()
-catch_discover_tests(validation_tests TEST_SPEC "[regression]" PROPERTIES LABELS regression)
+discover_tests(validation_tests regression_cases "[regression]" regression fast)
 # Corrupt checkpoints and samples (docs/reliability.md): seconds, so also under the sanitizers.
-catch_discover_tests(validation_tests TEST_SPEC "[integrity]" PROPERTIES LABELS "regression;reliability")
+discover_tests(validation_tests integrity_cases "[integrity]" regression reliability fast)
 
 # Reliability (docs/reliability.md): SIGKILL at a random moment (the seed is logged), SIGINT, then --resume:
 # outputs bit-identical to an uninterrupted run, finished tests never recomputed.
@@ -40,12 +40,12 @@ add_test(NAME "series: killed or interrupted and resumed gives bit-identical res
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/kill_and_resume.sh $<TARGET_FILE:shearbox>
                  ${PROJECT_SOURCE_DIR}/data/golden/small.toml ${CMAKE_CURRENT_BINARY_DIR}/kill_and_resume)
 set_tests_properties("series: killed or interrupted and resumed gives bit-identical results" PROPERTIES
-                     LABELS "validation;reliability" TIMEOUT 600)
+                     LABELS "validation;reliability;medium" TIMEOUT 600)
 add_test(NAME "calibrate: killed and resumed gives the same calibration"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/kill_and_resume_calibrate.sh $<TARGET_FILE:shearbox>
                  ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/kill_and_resume_calibrate)
 set_tests_properties("calibrate: killed and resumed gives the same calibration" PROPERTIES
-                     LABELS "validation;reliability" TIMEOUT 900)
+                     LABELS "validation;reliability;medium" TIMEOUT 900)
 
 # Reliability, output folders: locks, refusal of non-empty folders, --overwrite through a staging
 # folder (old results whole after a failed run), --sample settings, corrupt checkpoints.
@@ -53,4 +53,4 @@ add_test(NAME "series: output folders, saved samples and checkpoints are guarded
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_folder_guards.sh $<TARGET_FILE:shearbox>
                  ${PROJECT_SOURCE_DIR}/data/golden/small.toml ${CMAKE_CURRENT_BINARY_DIR}/run_folder_guards)
 set_tests_properties("series: output folders, saved samples and checkpoints are guarded" PROPERTIES
-                     LABELS "validation;reliability" TIMEOUT 600)
+                     LABELS "validation;reliability;medium" TIMEOUT 600)

@@ -28,8 +28,8 @@ target_include_directories(verification_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR
 target_compile_definitions(verification_tests PRIVATE SHEARBOX_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus")
 
 include(Catch)
-catch_discover_tests(verification_tests PROPERTIES LABELS verification)
+discover_tests(verification_tests verification_cases "" verification fast)
 
 # The layers of model/CMakeLists.txt: no file includes a header of a higher layer.
 add_test(NAME layers.includes COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})
-set_tests_properties(layers.includes PROPERTIES LABELS verification)
+set_tests_properties(layers.includes PROPERTIES LABELS "verification;fast")

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -236,6 +238,32 @@ const char* sample_keys = "that shape the sample (docs/configuration.md, 'shapes
 // so that --resume continues a running test and never recomputes a finished one.
 const char* checkpoint_file = "checkpoint.state";
 
+std::string local_time() {
+  char stamp[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%d %H:%M:%S %Z", std::localtime(&now));
+  return stamp;
+}
+
+// command.json: the command as given (paths made absolute), and the build that ran it.
+json command_json(const SeriesOptions& o) {
+  auto absolute = [](const std::string& path) { return path.empty() ? std::string() : fs::absolute(path).string(); };
+  return {{"command", "series"},
+          {"out", absolute(o.out)},
+          {"config", absolute(o.config)},
+          {"set", o.sets},
+          {"seeds", o.seeds},
+          {"sample", absolute(o.sample)},
+          {"checkpoint_every_s", o.checkpoint_every},
+          {"quiet", o.quiet},
+          {"overwrite", o.overwrite},
+          {"force", o.force},
+          {"working_directory", fs::current_path().string()},
+          {"started", local_time()},
+          {"version", build::version},
+          {"commit", build::commit}};
+}
+
 // The options checked and the configuration resolved, before any work.
 struct Plan {
   io::SeriesConfig cfg;
@@ -287,31 +315,20 @@ io::SeriesConfig packing(const io::SeriesConfig& cfg, int s) {
   return one;
 }
 
-}  // namespace
-
-SeriesOutcome run_series(const SeriesOptions& o, const std::atomic<bool>* stop, const Say& say) {
+SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& target, RunFolder& folder, const Say& say,
+                            const std::string& log_text, const std::atomic<bool>* stop,
+                            std::chrono::steady_clock::time_point t_start) {
   using clock = std::chrono::steady_clock;
-  const auto t_start = clock::now();
-  Plan p = before_any_work([&] { return plan(o); });
   const io::SeriesConfig& cfg = p.cfg;
   const bool resume = p.resume;
-  fs::path target = resume ? o.resume : o.out;
-  if (target.empty()) {
-    char stamp[32];
-    const std::time_t now = std::time(nullptr);
-    std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
-    target = fs::path("runs") / stamp;
-  }
-  std::optional<RunFolder> folder;
-  before_any_work([&] {
-    folder.emplace(target, resume ? RunFolder::Mode::resume : RunFolder::Mode::fresh, o.overwrite,
-                   resume ? "--resume" : "--out");
-  });
-  const fs::path dir = folder->path();
-  if (folder->staging())
+  const fs::path dir = folder.path();
+  if (folder.staging())
     say("shearbox: --overwrite: the new run works in " + dir.string() + " and replaces " + target.string() +
         " when it has finished");
-  if (!resume) io::write_atomic((dir / "config.toml").string(), io::to_toml(cfg));
+  if (!resume) {
+    io::write_atomic((dir / "config.toml").string(), io::to_toml(cfg));
+    io::write_atomic((dir / "command.json").string(), command_json(o).dump(2) + "\n");
+  }
   {
     std::string line = "shearbox: direct shear series, loads";
     for (double L : cfg.normal_loads) line.append(" ").append(load_name(L));
@@ -319,9 +336,9 @@ SeriesOutcome run_series(const SeriesOptions& o, const std::atomic<bool>* stop, 
   }
 
   const int nseed = cfg.seeds, nload = static_cast<int>(cfg.normal_loads.size());
-  // series.threads is every thread the run uses: up to that many tests run side by side, each on one
-  // thread (no OpenMP team of its own: teams of concurrent tests spin against each other on a loaded
-  // machine). Results do not depend on it.
+  // series.threads is every thread the run uses: up to that many tests run side by side, each on its
+  // share of the threads (one while all are busy: teams of concurrent tests spin against each other
+  // on a loaded machine; more once the others have finished). Results do not depend on it.
   const int threads = std::max(1, cfg.threads);
   runner::TestRunner runner(threads, stop);
   std::mutex print;
@@ -329,7 +346,7 @@ SeriesOutcome run_series(const SeriesOptions& o, const std::atomic<bool>* stop, 
   std::vector<std::string> errors;
   bool interrupted = false;
   int side_by_side = 0;
-  std::atomic<int> team{0};  // what the shear tests ran on (summary.json "threads")
+  int team = 1, widest = 1;  // the largest OpenMP team a job ran with (summary.json "threads")
   auto collect = [&](const std::vector<std::exception_ptr>& failures) {
     for (const auto& e : failures) {
       if (!e) continue;
@@ -358,7 +375,6 @@ SeriesOutcome run_series(const SeriesOptions& o, const std::atomic<bool>* stop, 
   side_by_side = std::max(1, std::min(threads, nseed));
   collect(runner.for_each(static_cast<std::size_t>(nseed), [&](std::size_t k) {
     const int s = static_cast<int>(k);
-    team = std::max(team.load(), omp_get_max_threads());
     const io::SeriesConfig one = packing(cfg, s);
     const fs::path saved = dir / "samples" / ("seed_" + std::to_string(one.box.seed) + ".sample");
     bool reused = true;
@@ -376,17 +392,17 @@ SeriesOutcome run_series(const SeriesOptions& o, const std::atomic<bool>* stop, 
     const auto& r = samples[s].report;
     std::lock_guard<std::mutex> lk(print);
     say(formatted("  sample seed %u%s: %zu spheres, bed %.2f mm, porosity %.3f, settled %s after %.2f s gravity + %.2f s "
-                "damped (max speed %.1e m/s), %zu bonds",
-                one.box.seed, reused ? " (reused)" : "", r.particles, r.bed_height_m * 1e3, r.porosity,
-                r.settled ? "yes" : "NO", r.settle_time_s, r.damped_time_s, r.final_max_speed, r.bonds_formed));
-  }));
+                  "damped (max speed %.1e m/s), %zu bonds",
+                  one.box.seed, reused ? " (reused)" : "", r.particles, r.bed_height_m * 1e3, r.porosity,
+                  r.settled ? "yes" : "NO", r.settle_time_s, r.damped_time_s, r.final_max_speed, r.bonds_formed));
+  }, &widest));
+  team = std::max(team, widest);
 
   // Phase 2: every (packing, load) test; each writes its own folder as soon as it finishes.
   std::vector<ShearResult> results(nseed * nload);
   side_by_side = std::max(side_by_side, std::max(1, std::min(threads, nseed * nload)));
   collect(runner.for_each(static_cast<std::size_t>(nseed * nload), [&](std::size_t job_index) {
     const int job = static_cast<int>(job_index);
-    team = std::max(team.load(), omp_get_max_threads());
     const int s = job / nload, l = job % nload;
     const io::SeriesConfig one = packing(cfg, s);
     const ShearBoxConfig& c = one.box;
@@ -465,7 +481,8 @@ SeriesOutcome run_series(const SeriesOptions& o, const std::atomic<bool>* stop, 
     io::write_atomic((test_dir / "timeseries.csv").string(), timeseries_csv(results[job]));
     io::write_atomic((test_dir / "breaks.csv").string(), breaks_csv(results[job]));
     if (fs::exists(test_dir / "error.txt")) fs::remove(test_dir / "error.txt");
-  }));
+  }, &widest));
+  team = std::max(team, widest);
 
   // Analysis: peaks per load (the moving-average peak), Mohr-Coulomb per packing and on the means.
   SeriesOutcome out;
@@ -475,14 +492,63 @@ SeriesOutcome run_series(const SeriesOptions& o, const std::atomic<bool>* stop, 
   std::ostringstream peaks_csv;
   peaks_csv << "normal_load_N,peak_shear_force_N,peak_sd_N\n";
   for (int l = 0; l < nload; ++l) peaks_csv << cfg.normal_loads[l] << ',' << out.peaks.mean_N[l] << ',' << out.peaks.sd_N[l] << '\n';
-  json summary = summary_json(cfg, samples, results, out.peaks, threads, side_by_side, team.load());
+  json summary = summary_json(cfg, samples, results, out.peaks, threads, side_by_side, team);
   out.run_time_s = std::chrono::duration<double>(clock::now() - t_start).count();
   summary["run_time_s"] = out.run_time_s;
-  io::write_all_atomic({{(dir / "peaks.csv").string(), peaks_csv.str()}, {(dir / "summary.json").string(), summary.dump(2) + "\n"}});
-  plot_with_gnuplot(dir, "plots.gp", figures_script(cfg, out.peaks), "shearbox");
-  folder->commit();
+  io::write_all_atomic({{(dir / "peaks.csv").string(), peaks_csv.str()},
+                        {(dir / "summary.json").string(), summary.dump(2) + "\n"},
+                        {(dir / "log.txt").string(), log_text + paper_comparison(out)}});
+  plot_with_gnuplot(dir, "plots.gp", figures_script(cfg, out.peaks), "shearbox");  // reads peaks.csv
+  folder.commit();
   out.folder = target;
   return out;
+}
+}  // namespace
+
+SeriesOutcome run_series(const SeriesOptions& o, const std::atomic<bool>* stop, const Say& console) {
+  using clock = std::chrono::steady_clock;
+  const auto t_start = clock::now();
+  Plan p = before_any_work([&] { return plan(o); });
+  const bool resume = p.resume;
+  fs::path target = resume ? o.resume : o.out;
+  if (target.empty()) {
+    char stamp[32];
+    const std::time_t now = std::time(nullptr);
+    std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+    target = fs::path("runs") / stamp;
+  }
+  std::optional<RunFolder> folder;
+  before_any_work([&] {
+    folder.emplace(target, resume ? RunFolder::Mode::resume : RunFolder::Mode::fresh, o.overwrite,
+                   resume ? "--resume" : "--out");
+  });
+  const fs::path dir = folder->path();
+  // log.txt: everything the run prints, continued by a resumed run; written at the end, and when the
+  // run fails or is interrupted (with the reason).
+  std::string log_text;
+  std::mutex log_mutex;
+  if (resume && fs::exists(dir / "log.txt")) {
+    std::ifstream in(dir / "log.txt");
+    log_text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    log_text += "--- resumed " + local_time() + " ---\n";
+  }
+  const Say say = [&](const std::string& line) {
+    {
+      const std::lock_guard<std::mutex> lk(log_mutex);
+      log_text += line + "\n";
+    }
+    console(line);
+  };
+  try {
+    return run_in_folder(o, p, target, *folder, say, log_text, stop, t_start);
+  } catch (const std::exception& e) {
+    const std::lock_guard<std::mutex> lk(log_mutex);
+    try {
+      io::write_atomic((dir / "log.txt").string(), log_text + "shearbox series: " + e.what() + "\n");
+    } catch (const std::exception&) {  // the disk that failed the run may fail this write too
+    }
+    throw;
+  }
 }
 
 std::string paper_comparison(const SeriesOutcome& r) {

@@ -60,8 +60,10 @@ wait $pid || code=$?
 [ "$code" -eq 130 ] || { echo "FAIL: SIGINT gave exit status $code, expected 130"; cat "$work/stopped.log"; exit 1; }
 grep -q "shearbox series --resume" "$work/stopped.log" || { echo "FAIL: no resume hint after SIGINT"; exit 1; }
 [ "$(ls "$work"/stopped/*/checkpoint.state | wc -l)" -ge 1 ] || { echo "FAIL: no checkpoint after SIGINT"; exit 1; }
+tail -2 "$work/stopped/log.txt" | grep -q "interrupted" || { echo "FAIL: log.txt does not end with the interruption"; exit 1; }
 "$bin" series --resume "$work/stopped" --quiet > "$work/stopped_resumed.log"
 compare "$work/straight" "$work/stopped"
+grep -q "^--- resumed" "$work/stopped/log.txt" || { echo "FAIL: the resumed run did not continue log.txt"; exit 1; }
 echo "SIGINT + resume: bit-identical"
 
 # 3. A finished run resumed recomputes nothing and still gives the same outputs.

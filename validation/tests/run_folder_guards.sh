@@ -92,6 +92,15 @@ t = json.load(open(sys.argv[1]))["threads"]
 sys.exit(0 if t == {"configured": 1, "tests_side_by_side_max": 1, "openmp_threads_per_test_max": 1} else str(t))
 PY
 echo "threads = 1: one thread in all"
+# ... and with 2 threads a lone test takes both for its loops, with the same numbers bit for bit.
+"$bin" series "${short[@]}" --set series.threads=2 --out t2 > /dev/null
+python3 - t2/summary.json <<'PY' || fail "a lone test on 2 threads did not take the idle one"
+import json, sys
+t = json.load(open(sys.argv[1]))["threads"]
+sys.exit(0 if t == {"configured": 2, "tests_side_by_side_max": 1, "openmp_threads_per_test_max": 2} else str(t))
+PY
+cmp t1/100/timeseries.csv t2/100/timeseries.csv || fail "the test on 2 threads differs from the test on 1"
+echo "threads = 2, one test: both threads, bit-identical"
 
 # 8. A run describes itself: version, commit, law, protocol, warnings in summary.json; --version.
 python3 - t1/summary.json "$("$bin" --version)" <<'PY' || fail "summary.json does not describe its run"
@@ -103,6 +112,15 @@ assert s["law"] == "hertz_mindlin" and s["protocol"]["dt_s"] == 1e-5, (s["law"],
 assert any("no peak before the end" in w for w in s["warnings"]), s["warnings"]
 PY
 echo "summary.json: version, commit, law, protocol, warnings"
+# ... and log.txt holds what it printed (the tables too), command.json the command and the build.
+grep -q "^Table 2: peak shear force" t1/log.txt && grep -q "sample seed 7" t1/log.txt || fail "log.txt lacks what the run printed"
+python3 - t1/command.json "$("$bin" --version)" <<'PY' || fail "command.json does not describe the command"
+import json, sys
+c = json.load(open(sys.argv[1]))
+assert c["command"] == "series" and c["commit"] in sys.argv[2] and c["out"].endswith("/t1"), c
+assert "series.threads=1" in c["set"], c["set"]
+PY
+echo "log.txt and command.json: the run's output and command"
 
 # 9. The figures of a run with several packings draw every packing (they used to show the first only).
 "$bin" series "${short[@]}" --seeds 2 --out f2 > /dev/null
