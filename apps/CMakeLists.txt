@@ -143,3 +143,19 @@ add_test(NAME docs.verification_table_up_to_date
   COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -DDOC=${PROJECT_SOURCE_DIR}/docs/verification.md
           -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/verification_table_up_to_date.cmake)
 set_tests_properties(docs.verification_table_up_to_date PROPERTIES LABELS "docs;fast")
+
+# The ParaView output read back by VTK's own reader (python3-vtk9): binary appended zlib arrays,
+# particles, bonds and walls as three time series (docs/user-guide.md, ParaView). The interpreter is
+# the one that has Debian's VTK module (an interpreter of its own, e.g. pyenv's, may come first on PATH).
+set(vtk_python /usr/bin/python3)
+foreach(candidate python3 /usr/bin/python3)
+  execute_process(COMMAND ${candidate} -c "import vtkmodules.vtkIOXML" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+  if(rc EQUAL 0)
+    set(vtk_python ${candidate})
+    break()
+  endif()
+endforeach()
+add_test(NAME cli.vtk_output_read_by_vtk
+  COMMAND ${vtk_python} ${CMAKE_CURRENT_SOURCE_DIR}/tests/vtk_reader_test.py $<TARGET_FILE:shearbox>
+          ${PROJECT_SOURCE_DIR}/data/golden/small.toml ${CMAKE_CURRENT_BINARY_DIR}/vtk_reader)
+set_tests_properties(cli.vtk_output_read_by_vtk PROPERTIES LABELS "verification;fast" TIMEOUT 300)

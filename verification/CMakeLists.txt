@@ -23,7 +23,7 @@ add_executable(verification_tests
   tests/test_threads.cpp
   tests/test_extensions.cpp
 )
-target_link_libraries(verification_tests PRIVATE dem_verification dem_io Catch2::Catch2)
+target_link_libraries(verification_tests PRIVATE dem_verification dem_io Catch2::Catch2 ZLIB::ZLIB)
 target_include_directories(verification_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(verification_tests PRIVATE SHEARBOX_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus")
 

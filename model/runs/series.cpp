@@ -442,18 +442,23 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
     const auto snap_every = cfg.vtk_interval > 0.0
                                 ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(cfg.vtk_interval / c.dt)))
                                 : 1;
-    std::vector<std::pair<double, std::string>> frames;
+    // Three time series that open together in ParaView: particles.pvd, bonds.pvd, walls.pvd.
+    std::vector<std::pair<double, std::string>> frames;  // (time, stem of the frame's files)
     if (st.phase == ShearTestState::Phase::shear)
       for (std::uint64_t m = 0; m * snap_every < st.step; ++m)
-        frames.emplace_back(double(m * snap_every) * c.dt, "vtk/step_" + std::to_string(m) + "_particles.vtp");
+        frames.emplace_back(double(m * snap_every) * c.dt, "vtk/step_" + std::to_string(m));
     hooks.snapshot = [&](const System& sys, double t) {
       fs::create_directories(test_dir / "vtk");
-      const std::string stem = "step_" + std::to_string(frames.size());
-      io::write_particles_vtp((test_dir / "vtk" / (stem + "_particles.vtp")).string(), sys);
-      io::write_bonds_vtp((test_dir / "vtk" / (stem + "_bonds.vtp")).string(), sys);
-      io::write_walls_vtp((test_dir / "vtk" / (stem + "_walls.vtp")).string(), sys);
-      frames.emplace_back(t, "vtk/" + stem + "_particles.vtp");
-      io::write_pvd((test_dir / "particles.pvd").string(), frames);
+      const std::string stem = "vtk/step_" + std::to_string(frames.size());
+      io::write_particles_vtp((test_dir / (stem + "_particles.vtp")).string(), sys);
+      io::write_bonds_vtp((test_dir / (stem + "_bonds.vtp")).string(), sys);
+      io::write_walls_vtp((test_dir / (stem + "_walls.vtp")).string(), sys);
+      frames.emplace_back(t, stem);
+      for (const std::string kind : {"particles", "bonds", "walls"}) {
+        std::vector<std::pair<double, std::string>> series;
+        for (const auto& [time, f] : frames) series.emplace_back(time, f + "_" + kind + ".vtp");
+        io::write_pvd((test_dir / (kind + ".pvd")).string(), series);
+      }
     };
     hooks.snapshot_interval = cfg.vtk_interval;
     const auto every = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(o.checkpoint_every));
