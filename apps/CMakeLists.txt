@@ -1,5 +1,5 @@
 add_executable(shearbox shearbox.cpp commands/verify.cpp commands/impact.cpp commands/series.cpp commands/calibrate.cpp commands/synth.cpp
-               commands/diagnose.cpp)
+               commands/diagnose.cpp commands/export.cpp)
 target_include_directories(shearbox PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shearbox PRIVATE dem_verification dem_runs dem_generated CLI11::CLI11)
 add_dependencies(shearbox dem_version_header)
@@ -94,6 +94,8 @@ add_exit_tests(refuses
     "out_not_creatable|2|cannot create the folder|series|--config|@D@/golden/small.toml|--out|/proc/shearbox-test/run"
     "config_is_a_directory|2|is a directory, not a TOML file|series|--config|@D@|--out|unused"
     "seeds_zero|2|--seeds: Value 0 not in range|series|--seeds|0|--out|unused"
+    "export_not_a_packing|2|is neither a saved sample nor a shear-test checkpoint|export|@D@/golden/small.toml|--csv|unused.csv"
+    "export_no_output|2|give --lammps FILE.data, --csv FILE.csv or both|export|@D@/golden/small.toml"
     "synth_load_beyond_rig|2|more than the disk can apply|synth|--loads|1e9|--out|s.csv"
     "calibrate_out_is_a_file|2|is a file, not a folder|calibrate|--measured|@D@/golden/small_peaks.csv|--config|@D@/golden/small.toml|--out|${CMAKE_CURRENT_BINARY_DIR}/exit_tests/a_file"
     "calibrate_mistyped_command_json|2|\"packings\" is \"two\"|calibrate|--resume|@F@/calibrate_bad_command"
@@ -159,3 +161,10 @@ add_test(NAME cli.vtk_output_read_by_vtk
   COMMAND ${vtk_python} ${CMAKE_CURRENT_SOURCE_DIR}/tests/vtk_reader_test.py $<TARGET_FILE:shearbox>
           ${PROJECT_SOURCE_DIR}/data/golden/small.toml ${CMAKE_CURRENT_BINARY_DIR}/vtk_reader)
 set_tests_properties(cli.vtk_output_read_by_vtk PROPERTIES LABELS "verification;fast" TIMEOUT 300)
+
+# A packing taken to LAMMPS: `shearbox export` read by Debian's `lmp` (read_data), dumped back and
+# compared atom by atom with the exported CSV (docs/user-guide.md, packings in and out).
+add_test(NAME cli.export_read_by_lammps
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/lammps_read_test.py $<TARGET_FILE:shearbox>
+          ${PROJECT_SOURCE_DIR}/data/golden/small.toml ${CMAKE_CURRENT_BINARY_DIR}/lammps_read)
+set_tests_properties(cli.export_read_by_lammps PROPERTIES LABELS "verification;fast" TIMEOUT 300)

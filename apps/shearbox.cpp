@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   std::vector<shearbox::Runner> runners = {shearbox::add_series(app, &as_default), shearbox::add_verify(app),
                                            shearbox::add_impact(app), shearbox::add_config(app),
                                            shearbox::add_check(app), shearbox::add_calibrate(app),
-                                           shearbox::add_synth(app), shearbox::add_diagnose(app)};
+                                           shearbox::add_synth(app), shearbox::add_diagnose(app),
+                                           shearbox::add_export(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -46,6 +46,7 @@ add_library(dem_io
   io/vtk.cpp
   io/state_codec.cpp
   io/measured_data.cpp
+  io/lammps_data.cpp
 )
 target_link_libraries(dem_io PUBLIC dem_workflows tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
 
@@ -56,6 +57,7 @@ if(NOT SHEARBOX_FUZZ)  # the fuzz build has the input readers only
     runs/series.cpp
     runs/calibration_run.cpp
     runs/diagnosis_run.cpp
+    runs/export.cpp
   )
   target_link_libraries(dem_runs PUBLIC dem_io PRIVATE dem_generated)
   add_dependencies(dem_runs dem_version_header)

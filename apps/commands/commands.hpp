@@ -21,4 +21,5 @@ Runner add_check(CLI::App& app);
 Runner add_calibrate(CLI::App& app);
 Runner add_synth(CLI::App& app);
 Runner add_diagnose(CLI::App& app);
+Runner add_export(CLI::App& app);
 }  // namespace shearbox
