@@ -293,7 +293,6 @@ void System::evaluate_forces() {
 
 void System::step() {
   if (!initialised_) initialise();
-  if (steps % 256 == 0) take_fair_share_of_threads();  // a job of run_jobs whose companions finished
   Particles& p = particles;
   const double dt = settings.dt, h = 0.5 * dt;
   const std::size_t n = p.size();

@@ -64,9 +64,8 @@ void TestRunner::settle_missing(const std::vector<ShearBoxConfig>& packings, con
   for (std::size_t k = 0; k < missing.size(); ++k) cache_.emplace_back(settle_key(packings[missing[k]]), std::move(fresh[k]));
 }
 
-std::vector<std::exception_ptr> TestRunner::for_each(std::size_t n, const std::function<void(std::size_t)>& job,
-                                                     int* widest_team) const {
-  return run_jobs(threads_, n, job, false, widest_team);
+std::vector<std::exception_ptr> TestRunner::for_each(std::size_t n, const std::function<void(std::size_t)>& job) const {
+  return run_jobs(threads_, n, job);
 }
 
 std::vector<std::vector<Curve>> TestRunner::shear(const std::vector<ShearBoxConfig>& packings,

@@ -56,10 +56,8 @@ class TestRunner : public Simulator {
   std::vector<std::vector<Curve>> shear(const std::vector<ShearBoxConfig>& packings,
                                         const std::vector<double>& loads) override;
   // job(k) for k in [0, n) on the runner's threads, each to its end; the exception of every job that
-  // threw (empty where none did); *widest_team, when given, the largest OpenMP team a job ran with.
-  // For workflows that run their own kind of test (series: checkpoints).
-  std::vector<std::exception_ptr> for_each(std::size_t n, const std::function<void(std::size_t)>& job,
-                                           int* widest_team = nullptr) const;
+  // threw (empty where none did). For workflows that run their own kind of test (series: checkpoints).
+  std::vector<std::exception_ptr> for_each(std::size_t n, const std::function<void(std::size_t)>& job) const;
   int threads() const { return threads_; }
   std::size_t tests_run() const { return tests_; }
   std::size_t tests_recalled() const { return recalled_; }

@@ -336,9 +336,9 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
   }
 
   const int nseed = cfg.seeds, nload = static_cast<int>(cfg.normal_loads.size());
-  // series.threads is every thread the run uses: up to that many tests run side by side, each on its
-  // share of the threads (one while all are busy: teams of concurrent tests spin against each other
-  // on a loaded machine; more once the others have finished). Results do not depend on it.
+  // series.threads is every thread the run uses: up to that many tests run side by side, each on one
+  // thread (no OpenMP team of its own: teams spin against each other and against anything else on a
+  // loaded machine; docs/benchmarks.md, idle cores). Results do not depend on it.
   const int threads = std::max(1, cfg.threads);
   runner::TestRunner runner(threads, stop);
   std::mutex print;
@@ -346,7 +346,7 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
   std::vector<std::string> errors;
   bool interrupted = false;
   int side_by_side = 0;
-  int team = 1, widest = 1;  // the largest OpenMP team a job ran with (summary.json "threads")
+  std::atomic<int> team{0};  // what the shear tests ran on (summary.json "threads")
   auto collect = [&](const std::vector<std::exception_ptr>& failures) {
     for (const auto& e : failures) {
       if (!e) continue;
@@ -375,6 +375,7 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
   side_by_side = std::max(1, std::min(threads, nseed));
   collect(runner.for_each(static_cast<std::size_t>(nseed), [&](std::size_t k) {
     const int s = static_cast<int>(k);
+    team = std::max(team.load(), omp_get_max_threads());
     const io::SeriesConfig one = packing(cfg, s);
     const fs::path saved = dir / "samples" / ("seed_" + std::to_string(one.box.seed) + ".sample");
     bool reused = true;
@@ -395,14 +396,14 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
                   "damped (max speed %.1e m/s), %zu bonds",
                   one.box.seed, reused ? " (reused)" : "", r.particles, r.bed_height_m * 1e3, r.porosity,
                   r.settled ? "yes" : "NO", r.settle_time_s, r.damped_time_s, r.final_max_speed, r.bonds_formed));
-  }, &widest));
-  team = std::max(team, widest);
+  }));
 
   // Phase 2: every (packing, load) test; each writes its own folder as soon as it finishes.
   std::vector<ShearResult> results(nseed * nload);
   side_by_side = std::max(side_by_side, std::max(1, std::min(threads, nseed * nload)));
   collect(runner.for_each(static_cast<std::size_t>(nseed * nload), [&](std::size_t job_index) {
     const int job = static_cast<int>(job_index);
+    team = std::max(team.load(), omp_get_max_threads());
     const int s = job / nload, l = job % nload;
     const io::SeriesConfig one = packing(cfg, s);
     const ShearBoxConfig& c = one.box;
@@ -486,8 +487,7 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
     io::write_atomic((test_dir / "timeseries.csv").string(), timeseries_csv(results[job]));
     io::write_atomic((test_dir / "breaks.csv").string(), breaks_csv(results[job]));
     if (fs::exists(test_dir / "error.txt")) fs::remove(test_dir / "error.txt");
-  }, &widest));
-  team = std::max(team, widest);
+  }));
 
   // Analysis: peaks per load (the moving-average peak), Mohr-Coulomb per packing and on the means.
   SeriesOutcome out;
@@ -497,7 +497,7 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
   std::ostringstream peaks_csv;
   peaks_csv << "normal_load_N,peak_shear_force_N,peak_sd_N\n";
   for (int l = 0; l < nload; ++l) peaks_csv << cfg.normal_loads[l] << ',' << out.peaks.mean_N[l] << ',' << out.peaks.sd_N[l] << '\n';
-  json summary = summary_json(cfg, samples, results, out.peaks, threads, side_by_side, team);
+  json summary = summary_json(cfg, samples, results, out.peaks, threads, side_by_side, team.load());
   out.run_time_s = std::chrono::duration<double>(clock::now() - t_start).count();
   summary["run_time_s"] = out.run_time_s;
   io::write_all_atomic({{(dir / "peaks.csv").string(), peaks_csv.str()},

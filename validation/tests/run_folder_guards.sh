@@ -92,15 +92,6 @@ t = json.load(open(sys.argv[1]))["threads"]
 sys.exit(0 if t == {"configured": 1, "tests_side_by_side_max": 1, "openmp_threads_per_test_max": 1} else str(t))
 PY
 echo "threads = 1: one thread in all"
-# ... and with 2 threads a lone test takes both for its loops, with the same numbers bit for bit.
-"$bin" series "${short[@]}" --set series.threads=2 --out t2 > /dev/null
-python3 - t2/summary.json <<'PY' || fail "a lone test on 2 threads did not take the idle one"
-import json, sys
-t = json.load(open(sys.argv[1]))["threads"]
-sys.exit(0 if t == {"configured": 2, "tests_side_by_side_max": 1, "openmp_threads_per_test_max": 2} else str(t))
-PY
-cmp t1/100/timeseries.csv t2/100/timeseries.csv || fail "the test on 2 threads differs from the test on 1"
-echo "threads = 2, one test: both threads, bit-identical"
 
 # 8. A run describes itself: version, commit, law, protocol, warnings in summary.json; --version.
 python3 - t1/summary.json "$("$bin" --version)" <<'PY' || fail "summary.json does not describe its run"
