@@ -85,9 +85,8 @@ json summary_json(const CalibrationRun& run) {
   const auto& r = run.result;
   const auto& m = run.measured;
   const auto& loads = m.normal_loads_N;
-  const double area = run.calibration_options.area_m2;
-  const auto mc_meas = analysis::fit_mohr_coulomb(loads, m.peak_shear_force_N, area);
-  const auto mc_sim = analysis::fit_mohr_coulomb(loads, r.simulated_peak_N, area);
+  const auto& mc_meas = run.measured_envelope;
+  const auto& mc_sim = run.calibrated_envelope;
   json jl = json::array();
   for (std::size_t l = 0; l < loads.size(); ++l) {
     std::vector<double> per;
@@ -228,6 +227,8 @@ CalibrationRun run_calibration(CalibrateOptions o, const std::atomic<bool>* stop
   run.options = o;
   run.base = cfg;
   run.measured = m;
+  run.measured_envelope = analysis::fit_mohr_coulomb(loads, m.peak_shear_force_N, opt.area_m2);
+  run.calibrated_envelope = analysis::fit_mohr_coulomb(loads, r.simulated_peak_N, opt.area_m2);
   run.tests_run = sim.tests_run();
   run.tests_from_journal = journal ? journal->reused() : 0;
   if (folder) {
@@ -252,8 +253,8 @@ std::string calibration_report(const CalibrationRun& run) {
   const auto& cfg = run.base;
   const auto& loads = m.normal_loads_N;
   const double area = run.calibration_options.area_m2;
-  const auto mc_meas = analysis::fit_mohr_coulomb(loads, m.peak_shear_force_N, area);
-  const auto mc_sim = analysis::fit_mohr_coulomb(loads, r.simulated_peak_N, area);
+  const auto& mc_meas = run.measured_envelope;
+  const auto& mc_sim = run.calibrated_envelope;
   const auto& b = r.calibrated;
   std::string t;
   for (const auto& line : r.log) t += "  " + line + "\n";

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/mohr_coulomb.hpp"
 #include "calibration/calibration.hpp"
 #include "io/shear_config.hpp"
 #include "runs/run.hpp"
@@ -33,6 +34,8 @@ struct CalibrationRun {
   calibration::Measured measured;
   calibration::Options calibration_options;
   calibration::Result result;
+  // The Mohr-Coulomb envelopes of the measured and of the calibrated model's peaks (on the shear area).
+  analysis::MohrCoulomb measured_envelope, calibrated_envelope;
   // Leave one load out, per load: the relative error of the held-out peak, the bond radius without
   // it, and how that radius was found.
   std::vector<double> loo_error, loo_radius;
