@@ -9,6 +9,8 @@ add_executable(validation_tests
   test_calibration_steps.cpp
   test_calibration_synthetic.cpp
   test_diagnosis_twin.cpp
+  test_preparation.cpp
+  test_disk_face.cpp
 )
 target_link_libraries(validation_tests PRIVATE dem_io dem_generated Catch2::Catch2)
 target_compile_definitions(validation_tests PRIVATE SHEARBOX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

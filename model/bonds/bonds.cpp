@@ -65,13 +65,13 @@ void push_bond(BondStore& b, const Particles& p, std::uint32_t i, std::uint32_t 
 }
 }  // namespace
 
-std::size_t form_bonds(BondStore& bonds, const Particles& p, const BondParams& params) {
+std::size_t form_bonds(BondStore& bonds, const Particles& p, const BondParams& params, std::size_t among_first) {
   const std::vector<Pair> candidates = find_pairs(p.x, p.contact_radius, 0.0);
   std::vector<Pair> existing = bonds.pair;
   std::sort(existing.begin(), existing.end());
   std::size_t formed = 0;
   for (const Pair& c : candidates) {
-    if (std::binary_search(existing.begin(), existing.end(), c)) continue;
+    if (c.j >= among_first || std::binary_search(existing.begin(), existing.end(), c)) continue;
     push_bond(bonds, p, c.i, c.j, params);
     ++formed;
   }

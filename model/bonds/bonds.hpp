@@ -62,8 +62,10 @@ struct BondStore {
 };
 
 // Forms a bond between every pair not yet bonded whose contact radii overlap (|xi - xj| < Rc_i + Rc_j).
-// Returns the number of bonds formed.
-std::size_t form_bonds(BondStore& bonds, const Particles& p, const BondParams& params);
+// Only pairs among the first `among_first` particles are bonded (a rig appends its own drivers after the
+// material). Returns the number of bonds formed.
+std::size_t form_bonds(BondStore& bonds, const Particles& p, const BondParams& params,
+                       std::size_t among_first = static_cast<std::size_t>(-1));
 // Forms one bond between particles a and b (any order), e.g. from a test rig.
 void add_bond(BondStore& bonds, const Particles& p, std::size_t a, std::size_t b, const BondParams& params);
 

@@ -31,19 +31,35 @@ double bed_top(const Particles& p) {
 }
 
 // The loading disk: a wall whose vertical motion is integrated (velocity Verlet, like the particles)
-// under the applied load and the particles' reaction.
+// under the applied load and the particles' reaction. With disk_face = "spheres" its face spheres are
+// the particles from first_sphere on (Motion::fixed, appended by start_shear_test): they are given the
+// disk's velocity before each step, and the loads the soil puts on them are the disk's too.
 struct Disk {
   double mass, vz = 0.0;
+  std::size_t first_sphere;
+  Vec3 force(const System& s) const {
+    Vec3 f = s.walls[rig::disk].force;
+    const Particles& p = s.particles;
+    for (std::size_t i = first_sphere; i < p.size(); ++i) f += p.f[i] - p.mass[i] * s.settings.gravity - p.f_ext[i];
+    return f;
+  }
   void step(System& s, double load) {
     Wall& w = s.walls[rig::disk];
     const double h = 0.5 * s.settings.dt;
-    vz += h * (w.force.z() - load) / mass;
+    vz += h * (force(s).z() - load) / mass;
     w.velocity.z() = vz;
+    for (std::size_t i = first_sphere; i < s.particles.size(); ++i) s.particles.v[i] = w.velocity;
     s.step();
-    vz += h * (w.force.z() - load) / mass;
+    vz += h * (force(s).z() - load) / mass;
     w.velocity.z() = vz;
   }
 };
+// The soil is the particles before the first fixed one (the disk's face spheres come after it).
+std::size_t soil_count(const Particles& p) {
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.motion[i] != Motion::free) return i;
+  return p.size();
+}
 
 std::size_t escaped_count(const System& s, const ShearBoxConfig& c) {
   const Particles& p = s.particles;
@@ -143,6 +159,25 @@ void validate(const ShearBoxConfig& c) {
   if (c.bond_stage != "after_settling" && c.bond_stage != "after_consolidation")
     throw std::invalid_argument("shear_box.bonds.stage = \"" + c.bond_stage +
                                 "\" is not allowed; allowed: after_settling, after_consolidation");
+  if (c.disk_face != "plate" && c.disk_face != "spheres")
+    throw std::invalid_argument("shear_box.geometry.disk_face = \"" + c.disk_face +
+                                "\" is not allowed; allowed: plate, spheres");
+  if (c.disk_face == "spheres") {
+    const double rd = c.disk_sphere_radius, hole = 2.0 * rd / std::sqrt(3.0) - rd;
+    if (!(rd > 0.0 && rd < 0.5 * (c.box_radius - c.disk_clearance)))
+      throw std::invalid_argument(bad("geometry.disk_sphere_radius", rd, "must be in (0, half the disk radius)"));
+    if (!(hole < c.radius_min))
+      throw std::invalid_argument(bad("geometry.disk_sphere_radius", rd,
+                                      "must leave holes between the disk's spheres smaller than particles.radius_min "
+                                      "(disk_sphere_radius < 6.46 radius_min)"));
+    if (!c.disk_moves_with_ring)
+      throw std::invalid_argument(
+          "shear_box.protocol.disk_moves_with_ring = false is not allowed with geometry.disk_face = \"spheres\": the "
+          "upper ring would run into the disk's spheres; hold a \"plate\" disk instead");
+  }
+  if (c.preparation != "gravity_fill" && c.preparation != "frictionless_deposition")
+    throw std::invalid_argument("shear_box.particles.preparation = \"" + c.preparation +
+                                "\" is not allowed; allowed: gravity_fill, frictionless_deposition");
   if (c.size_distribution != "uniform_radius" && c.size_distribution != "uniform_volume")
     throw std::invalid_argument("shear_box.particles.size_distribution = \"" + c.size_distribution +
                                 "\" is not allowed; allowed: uniform_radius, uniform_volume");
@@ -164,7 +199,23 @@ Material settling_material(const ShearBoxConfig& c) {
 }
 // The rig's walls: rigid in the contact mixing; their own modulus is the soil's (docs/theory.md, the contact model).
 Material wall_material(const Material& soil) { return {"wall", soil.young_modulus, soil.poisson_ratio, soil.density}; }
+
+// Volume of the part of a sphere (centre height z, radius r) below the plane at height H.
+double volume_below(double z, double r, double H) {
+  const double full = 4.0 / 3.0 * pi * r * r * r;
+  if (z + r <= H) return full;
+  if (z - r >= H) return 0.0;
+  const double a = z + r - H;  // height of the cap above the plane
+  return full - pi * a * a * (3.0 * r - a) / 3.0;
+}
 }  // namespace
+
+double ring_region_porosity(const Particles& p, double radius, double height) {
+  double solid = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    solid += volume_below(p.x[i].z(), p.radius[i], height) - volume_below(p.x[i].z(), p.radius[i], 0.0);
+  return 1.0 - solid / (pi * radius * radius * height);
+}
 
 Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop) {
   validate(c);
@@ -174,8 +225,12 @@ Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop) {
   const Material settle_soil = settling_material(c);
   const int soil = s.materials.add(settle_soil);
   const int steel = s.materials.add(wall_material(settle_soil));
-  s.materials.set_pair_material(soil, soil, {c.restitution, c.friction_particle});
-  s.materials.set_pair_material(soil, steel, {c.restitution, c.friction_wall});
+  const bool frictionless = c.preparation == "frictionless_deposition";
+  auto set_friction = [&](bool on) {
+    s.materials.set_pair_material(soil, soil, {c.restitution, on ? c.friction_particle : 0.0});
+    s.materials.set_pair_material(soil, steel, {c.restitution, on ? c.friction_wall : 0.0});
+  };
+  set_friction(!frictionless);
 
   const double Rb = c.box_radius, h = c.ring_height;
   s.walls.resize(rig::count);
@@ -187,36 +242,42 @@ Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop) {
   // The disk starts as a lid at the top of the sleeve and is lowered onto the bed for loading.
   s.walls[rig::disk] = make_disc("disk", Vec3(0, 0, h + c.sleeve_height), -Vec3::UnitZ(), Rb - c.disk_clearance, steel);
 
-  // Fill: seeded random sequential placement of non-overlapping spheres in the cylinder.
+  // Fill: seeded random sequential placement of non-overlapping spheres in the cylinder, between the
+  // height floor and fill_height, until their volume reaches `solid`.
   std::mt19937_64 rng(c.seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const double target = (1.0 - c.fill_porosity) * pi * Rb * Rb * 2.0 * h;
   double volume = 0.0;
-  std::vector<double> radii;
-  while (volume < target) {
-    double r = c.radius_min + (c.radius_max - c.radius_min) * u(rng);
-    if (c.size_distribution == "uniform_volume") {
-      const double a = std::pow(c.radius_min, 3), b = std::pow(c.radius_max, 3);
-      r = std::cbrt(a + (b - a) * u(rng));
+  auto fill = [&](double solid, double floor) {
+    std::vector<double> radii;
+    double added = 0.0;
+    while (added < solid) {
+      double r = c.radius_min + (c.radius_max - c.radius_min) * u(rng);
+      if (c.size_distribution == "uniform_volume") {
+        const double a = std::pow(c.radius_min, 3), b = std::pow(c.radius_max, 3);
+        r = std::cbrt(a + (b - a) * u(rng));
+      }
+      radii.push_back(r);
+      added += 4.0 / 3.0 * pi * r * r * r;
     }
-    radii.push_back(r);
-    volume += 4.0 / 3.0 * pi * r * r * r;
-  }
-  std::sort(radii.begin(), radii.end(), std::greater<>());  // large first: easier to place
-  for (double r : radii) {
-    bool placed = false;
-    for (int attempt = 0; attempt < 200000 && !placed; ++attempt) {
-      const double rho = (Rb - r) * std::sqrt(u(rng)), phi = 2.0 * pi * u(rng);
-      const Vec3 x(rho * std::cos(phi), rho * std::sin(phi), r + (c.fill_height - 2.0 * r) * u(rng));
-      placed = true;
-      for (std::size_t k = 0; k < s.particles.size() && placed; ++k)
-        placed = (s.particles.x[k] - x).norm() > s.particles.radius[k] + r;
-      if (placed) s.particles.add(x, r, c.soil.density, soil, Vec3::Zero(), Vec3::Zero(), c.contact_radius_factor * r);
+    volume += added;
+    std::sort(radii.begin(), radii.end(), std::greater<>());  // large first: easier to place
+    for (double r : radii) {
+      bool placed = false;
+      for (int attempt = 0; attempt < 200000 && !placed; ++attempt) {
+        const double rho = (Rb - r) * std::sqrt(u(rng)), phi = 2.0 * pi * u(rng);
+        const Vec3 x(rho * std::cos(phi), rho * std::sin(phi), floor + r + (c.fill_height - floor - 2.0 * r) * u(rng));
+        placed = true;
+        for (std::size_t k = 0; k < s.particles.size() && placed; ++k)
+          placed = (s.particles.x[k] - x).norm() > s.particles.radius[k] + r;
+        if (placed) s.particles.add(x, r, c.soil.density, soil, Vec3::Zero(), Vec3::Zero(), c.contact_radius_factor * r);
+      }
+      if (!placed)
+        throw std::invalid_argument("shear_box: could not place the loose fill; raise particles.fill_height (now " +
+                                    std::to_string(c.fill_height) + " m)");
     }
-    if (!placed)
-      throw std::invalid_argument("shear_box: could not place the loose fill; raise particles.fill_height (now " +
-                                  std::to_string(c.fill_height) + " m)");
-  }
+  };
+  const double rings_volume = pi * Rb * Rb * 2.0 * h;
+  fill((1.0 - c.fill_porosity) * rings_volume, 0.0);
 
   s.settings.dt = c.dt;
   s.settings.gravity = Vec3(0, 0, -9.81);
@@ -225,8 +286,9 @@ Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop) {
   s.settings.max_overlap_fraction = c.max_overlap_fraction;
   s.initialise();
 
-  // Settle under gravity until the largest speed is below settle_speed (checked every 100 steps,
-  // after a first 0.05 s so the fill has started to fall).
+  // Settle under gravity until the largest speed is below settle_speed (checked every 100 steps, after a
+  // first 0.05 s), within settle_time_max; then, only if that did not settle the bed, the explicit damped
+  // phase (reported). Returns whether the bed settled.
   SampleReport& rep = out.report;
   const auto chunk = 100;
   auto run_chunk = [&] {
@@ -234,33 +296,55 @@ Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop) {
     s.run(chunk);
     if (const std::size_t n = escaped_count(s, c); n > 0) throw escape_error(s, c, n, "sample preparation");
   };
-  while (s.time < c.settle_time_max) {
-    run_chunk();
-    if (s.time > 0.05 && max_speed(s.particles) < c.settle_speed) {
-      rep.settled_by_gravity = rep.settled = true;
-      break;
-    }
-  }
-  rep.settle_time_s = s.time;
-  // The explicit damped phase (reported), only when gravity alone did not settle the sample in time.
-  if (!rep.settled && c.settle_damping > 0.0) {
-    s.settings.viscous_damping = c.settle_damping;
+  auto settle = [&](bool& by_gravity, double& damped_time) {
     const double t0 = s.time;
-    while (s.time - t0 < c.settle_damping_time_max) {
+    by_gravity = false;
+    while (s.time - t0 < c.settle_time_max) {
       run_chunk();
-      if (max_speed(s.particles) < c.settle_speed) {
-        rep.settled = true;
-        break;
-      }
+      if (s.time - t0 > 0.05 && max_speed(s.particles) < c.settle_speed) return by_gravity = true;
     }
-    rep.damped_time_s = s.time - t0;
+    if (c.settle_damping <= 0.0) return false;
+    s.settings.viscous_damping = c.settle_damping;
+    const double t1 = s.time;
+    bool settled = false;
+    while (s.time - t1 < c.settle_damping_time_max && !settled) {
+      run_chunk();
+      settled = max_speed(s.particles) < c.settle_speed;
+    }
+    damped_time += s.time - t1;
     s.settings.viscous_damping = 0.0;
+    return settled;
+  };
+  rep.settled = settle(rep.settled_by_gravity, rep.damped_time_s);
+  if (frictionless) {
+    // Top-up: a dense bed's surface leaves the top of the upper ring part empty, so spheres of the missing
+    // solid volume are dropped onto it and settled, until the rings hold the target porosity (within
+    // preparation_top_up_tolerance) or the rounds are used up (the porosity reached is reported).
+    for (int k = 0; k < preparation_max_top_ups; ++k) {
+      const double missing = ring_region_porosity(s.particles, Rb, 2.0 * h) - c.fill_porosity;
+      if (missing <= preparation_top_up_tolerance) break;
+      fill(missing * rings_volume, bed_top(s.particles));
+      s.initialise();
+      rep.settled = settle(rep.settled_by_gravity, rep.damped_time_s);
+      ++rep.top_ups;
+    }
+    // Friction restored on the dense bed, which then settles again to the same criterion.
+    set_friction(true);
+    s.materials.finalise();
+    const double t0 = s.time;
+    bool by_gravity = false;
+    rep.settled = settle(by_gravity, rep.damped_time_s) && rep.settled;
+    rep.settled_by_gravity = rep.settled_by_gravity && by_gravity;
+    rep.friction_restored_settle_s = s.time - t0;
   }
+  rep.settle_time_s = s.time - rep.damped_time_s;
   rep.final_max_speed = max_speed(s.particles);
   rep.particles = s.particles.size();
   rep.solid_volume_m3 = volume;
   rep.bed_height_m = bed_top(s.particles);
   rep.porosity = 1.0 - volume / (pi * Rb * Rb * rep.bed_height_m);
+  rep.porosity_in_rings = ring_region_porosity(s.particles, Rb, 2.0 * h);
+  rep.porosity_lower_ring = ring_region_porosity(s.particles, Rb, h);
   if (c.bonds_enabled && c.bond_stage == "after_settling") rep.bonds_formed = form_bonds(s.bonds, s.particles, c.bond);
   return out;
 }
@@ -280,7 +364,26 @@ ShearTestState start_shear_test(const Sample& sample, const ShearBoxConfig& c, d
   st.normal_load_N = load;
   st.result.normal_load_N = load;
   // The disk is lowered to just above the bed; the load ramp starts from there.
-  st.system.walls[rig::disk].origin.z() = bed_top(st.system.particles) + 1e-4;
+  Wall& disk = st.system.walls[rig::disk];
+  disk.origin.z() = bed_top(st.system.particles) + 1e-4;
+  if (c.disk_face == "spheres") {
+    // One hexagonal layer of face spheres under the plate, a gap of 1e-3 radius from each other and from
+    // the plate (no contacts among them), centres within the disk's radius less their own.
+    Particles& p = st.system.particles;
+    const double rd = c.disk_sphere_radius, gap = 1e-3 * rd, pitch = 2.0 * rd + gap, row = pitch * std::sqrt(3.0) / 2.0;
+    const double reach = c.box_radius - c.disk_clearance - rd;
+    disk.origin.z() += 2.0 * rd + gap;
+    const double z = disk.origin.z() - rd - gap;
+    const int rows = static_cast<int>(reach / row);
+    for (int j = -rows; j <= rows; ++j)
+      for (int i = -static_cast<int>(reach / pitch) - 1; i <= static_cast<int>(reach / pitch) + 1; ++i) {
+        const Vec3 x(disk.origin.x() + (i + 0.5 * (j & 1)) * pitch, disk.origin.y() + j * row, z);
+        if (std::hypot(x.x() - disk.origin.x(), x.y() - disk.origin.y()) > reach) continue;
+        const std::size_t k = p.add(x, rd, c.soil.density, 0, disk.velocity, Vec3::Zero(), rd);
+        p.motion[k] = Motion::fixed;
+      }
+    st.system.particles_appended();
+  }
   return st;
 }
 
@@ -289,16 +392,16 @@ void continue_shear_test(ShearTestState& st, const ShearBoxConfig& c, const Shea
   System& s = st.system;
   ShearResult& res = st.result;
   const double load = st.normal_load_N;
-  Disk disk{c.disk_mass, st.disk_vz};
+  Disk disk{c.disk_mass, st.disk_vz, soil_count(s.particles)};
   using clock = std::chrono::steady_clock;
   auto report = [&](const char* phase, double frac, clock::time_point t0, std::uint64_t steps) {
     if (!hooks.progress) return;
     const double el = std::chrono::duration<double>(clock::now() - t0).count();
-    const Wall& d = s.walls[rig::disk];
+    const Vec3 d = disk.force(s);
     hooks.progress({phase, frac, el > 0 ? steps / el : 0.0, frac > 0 ? el * (1.0 - frac) / frac : 0.0,
                     -(s.walls[rig::upper_ring].force.x() + s.walls[rig::upper_rim].force.x() +
-                      (c.disk_moves_with_ring ? d.force.x() : 0.0)),
-                    d.force.z()});
+                      (c.disk_moves_with_ring ? d.x() : 0.0)),
+                    d.z()});
   };
   // Between steps the state is consistent: a checkpoint or a requested stop happens only there.
   auto pause_point = [&](std::uint64_t k) {
@@ -325,7 +428,7 @@ void continue_shear_test(ShearTestState& st, const ShearBoxConfig& c, const Shea
       }
     }
     if (c.bonds_enabled && c.bond_stage == "after_consolidation")
-      res.bonds_formed_at_load = form_bonds(s.bonds, s.particles, c.bond);
+      res.bonds_formed_at_load = form_bonds(s.bonds, s.particles, c.bond, disk.first_sphere);
     res.bed_height_loaded_m = s.walls[rig::disk].origin.z();
     res.bonds_at_shear_start = s.bonds.intact_count();
     for (std::size_t k = 0; k < s.bonds.size(); ++k) {
@@ -358,7 +461,8 @@ void continue_shear_test(ShearTestState& st, const ShearBoxConfig& c, const Shea
   for (std::uint64_t k = first; k <= steps; ++k) {
     pause_point(k);
     if (k > 0) disk.step(s, load);
-    st.normal_sum += s.walls[rig::disk].force.z();
+    const Vec3 disk_force = disk.force(s);
+    st.normal_sum += disk_force.z();
     if (snap_every && k % snap_every == 0) hooks.snapshot(s, s.time - st.t_start);
     if (k % every == 0) {
       ShearRecord r{};
@@ -367,13 +471,13 @@ void continue_shear_test(ShearTestState& st, const ShearBoxConfig& c, const Shea
       r.shear_displacement_m = ur.origin.x() - st.x0;
       r.force_ring_N = -ur.force.x();
       r.force_rim_N = -um.force.x();
-      r.force_disk_N = -d.force.x();
+      r.force_disk_N = -disk_force.x();
       // The moving part is what the actuator drives: the upper ring and its rim, and the disk when it
       // moves with them; a disk held in x belongs to the load frame, with the fixed part.
       r.shear_force_N = r.force_ring_N + r.force_rim_N + (c.disk_moves_with_ring ? r.force_disk_N : 0.0);
       r.fixed_part_force_N = s.walls[rig::lower_ring].force.x() + s.walls[rig::lower_rim].force.x() +
-                             s.walls[rig::base].force.x() + (c.disk_moves_with_ring ? 0.0 : d.force.x());
-      r.normal_force_N = d.force.z();
+                             s.walls[rig::base].force.x() + (c.disk_moves_with_ring ? 0.0 : disk_force.x());
+      r.normal_force_N = disk_force.z();
       r.disk_height_m = d.origin.z();
       r.dilation_m = d.origin.z() - st.z0;
       r.kinetic_energy_J = s.kinetic_energy();

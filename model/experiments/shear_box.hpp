@@ -25,6 +25,12 @@ struct ShearBoxConfig {
   double ring_height = 0.0127;     // each ring; the shear plane is at z = ring_height
   double rim_width = 0.020;        // radial width of the rim flanges: > shear distance + 2 radius_max
   double disk_clearance = 0.0005;  // loading-disk radius = box_radius - disk_clearance
+  // The loading disk's face (docs/theory.md, the rig): "plate", a smooth rigid plane (friction_wall); or
+  // "spheres", the plate faced with one hexagonal layer of spheres of disk_sphere_radius that move with
+  // it, without contacts among them and touching the soil as soil spheres do: the paper's "disk made
+  // of spherical elements".
+  std::string disk_face = "plate";
+  double disk_sphere_radius = 0.002;  // [m]
   double sleeve_height = 0.08;     // upper-ring wall height above the shear plane (holds the loose fill)
   // Particles
   double radius_min = 0.002, radius_max = 0.0045;  // [m]
@@ -32,6 +38,11 @@ struct ShearBoxConfig {
   double contact_radius_factor = 4.0 / 3.0;  // R_contact / R (Table 1: 2.67-6 mm for 2-4.5 mm)
   double fill_porosity = 0.415;  // particles are generated until their volume is (1 - this) x both rings
   double fill_height = 0.085;    // the loose fill is placed in 0 <= z <= fill_height
+  // How the fill becomes a bed (docs/theory.md, sample preparation):
+  //   "gravity_fill": the loose fill falls and settles with the contact friction of the test;
+  //   "frictionless_deposition": it falls and settles with every friction coefficient at 0 (a dense,
+  //   near random-close bed), then friction is restored and the bed settled again.
+  std::string preparation = "gravity_fill";
   unsigned seed = 1;
   // Material and contact (Table 1)
   Material soil{"soil", 2.0 * 2.88e6 * 1.3, 0.3, 1800.0};  // E from G = 2.88 MPa, nu = 0.3
@@ -81,15 +92,31 @@ namespace rig {
 enum Wall : int { base = 0, lower_ring, lower_rim, upper_ring, upper_rim, disk, count };
 }
 
+// frictionless_deposition tops the bed up with the missing solid until the rings hold the target porosity
+// within this, in at most this many rounds (each settled like the first).
+constexpr double preparation_top_up_tolerance = 0.002;
+constexpr int preparation_max_top_ups = 4;
+
 struct SampleReport {
   std::size_t particles = 0;
   double solid_volume_m3 = 0.0;
   double bed_height_m = 0.0;  // top of the highest sphere after settling
   double porosity = 0.0;      // 1 - V_solid / (pi R_box^2 bed_height)
+  double porosity_in_rings = 0.0;  // ring_region_porosity over both rings (the paper's Table 1 quantity)
+  double porosity_lower_ring = 0.0;  // the same over the lower ring: the bed's own density, below its surface
   double settle_time_s = 0.0, damped_time_s = 0.0, final_max_speed = 0.0;
+  // frictionless_deposition: time settled again after friction was restored (included in settle_time_s).
+  double friction_restored_settle_s = 0.0;
+  std::size_t top_ups = 0;  // frictionless_deposition: rounds of spheres added to fill the rings
   bool settled_by_gravity = false, settled = false;
   std::size_t bonds_formed = 0;
 };
+
+// Porosity of the cylinder r <= radius, 0 <= z <= height: 1 - (solid inside it) / (pi radius^2 height),
+// each sphere cut by the planes z = 0 and z = height counted by its part inside (spherical caps,
+// V_cap(a) = pi a^2 (3 r - a) / 3). The spheres are taken to lie inside the radius (the rings hold
+// them; their small wall overlaps are not subtracted).
+double ring_region_porosity(const Particles& p, double radius, double height);
 
 // The run stopped because it was asked to (e.g. SIGINT), at a consistent point and after its checkpoint.
 struct Interrupted : std::runtime_error {

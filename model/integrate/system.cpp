@@ -63,8 +63,21 @@ void System::initialise() {
   wall_f_.assign(nw, Vec3::Zero());
   wall_touching_.assign(nw, 0);
   if (bonds.incidence.start.size() != particles.size() + 1) bonds.incidence.build(bonds.pair, particles.size());
+  // The energy audit starts again: particles added since the last initialise bring their own energy.
+  wall_work_ = wall_work_abs_ = energy_ref_ = energy_scale_ = 0.0;
+  energy_ref_set_ = false;
   initialised_ = true;
   evaluate_forces();
+}
+
+void System::particles_appended() {
+  if (!initialised_) return initialise();
+  const std::size_t nw = walls.size() * particles.size();
+  wall_history_.resize(nw, {});
+  wall_f_.resize(nw, Vec3::Zero());
+  wall_touching_.resize(nw, 0);
+  bonds.incidence.build(bonds.pair, particles.size());
+  // The neighbour list sees the new size and is rebuilt in the next step's force evaluation.
 }
 
 void System::refresh_neighbours() {

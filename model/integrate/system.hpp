@@ -78,6 +78,10 @@ class System {
 
   // Mixes material pairs, builds the neighbour list and evaluates the initial forces.
   void initialise();
+  // Makes room for particles appended to the store after initialise (their wall slots start empty; their
+  // forces are evaluated in the next step); every history, the walls' forces and the energy audit are
+  // kept. Appended particles must not change the smallest Rayleigh time.
+  void particles_appended();
   // One velocity-Verlet step: half kick, drift (particles and walls), forces, half kick.
   void step();
   void run(std::uint64_t n) {

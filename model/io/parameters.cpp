@@ -86,6 +86,15 @@ std::vector<Parameter> make_table() {
   t.push_back(number("geometry", "disk_clearance", "m", open_closed(0, 1), S,
                      "loading-disk radius = box_radius - disk_clearance (< radius_min)",
                      [](auto& c) -> auto& { return c.box.disk_clearance; }));
+  t.push_back(choice("geometry", "disk_face", {"plate", "spheres"}, T,
+                     "the loading disk's face: a smooth rigid plate (\"plate\"), or the plate faced with one hexagonal "
+                     "layer of spheres that touch the soil as soil spheres do (\"spheres\": the paper's disk made of "
+                     "spherical elements)",
+                     [](auto& c) -> auto& { return c.box.disk_face; }));
+  t.push_back(number("geometry", "disk_sphere_radius", "m", open_closed(0, 0.1), T,
+                     "radius of the disk's face spheres (disk_face = \"spheres\"; < 6.46 radius_min, so that no "
+                     "sphere passes between them)",
+                     [](auto& c) -> auto& { return c.box.disk_sphere_radius; }));
   t.push_back(number("geometry", "sleeve_height", "m", open_closed(0, 1), S,
                      "upper-ring wall above the shear plane, holding the loose fill",
                      [](auto& c) -> auto& { return c.box.sleeve_height; }));
@@ -103,6 +112,11 @@ std::vector<Parameter> make_table() {
   t.push_back(number("particles", "fill_height", "m", open_closed(0, 2), S,
                      "the loose fill is placed between the base and this height",
                      [](auto& c) -> auto& { return c.box.fill_height; }));
+  t.push_back(choice("particles", "preparation", {"gravity_fill", "frictionless_deposition"}, S,
+                     "how the fill becomes a bed: settled with the test's friction (\"gravity_fill\"), or deposited "
+                     "and settled without friction, topped up until both rings hold fill_porosity, then friction restored "
+                     "and settled again (\"frictionless_deposition\": the dense bed of the paper's porosity)",
+                     [](auto& c) -> auto& { return c.box.preparation; }));
   t.push_back(integer("particles", "seed", 0, 4294967295.0, S, "packing seed", [](auto& c) -> auto& { return c.box.seed; }));
   // [material]: the Poisson ratio is read before the shear modulus, which sets E = 2 G (1 + nu).
   t.push_back(number("material", "poisson_ratio", "-", {-1.0, 0.5, true, true}, S, "Poisson's ratio nu (Table 1)",

@@ -154,7 +154,9 @@ RunEstimate estimate_run(const SeriesConfig& c) {
   const double solid = (1 - b.fill_porosity) * pi * b.box_radius * b.box_radius * 2 * b.ring_height;
   RunEstimate e;
   e.particles = solid / (4.0 / 3.0 * pi * mean_r3);
-  e.settle_steps = (b.settle_time_max + b.settle_damping_time_max) / b.dt;
+  // At most: one settling, and for frictionless deposition each top-up round and the settling with friction.
+  const int settlings = b.preparation == "frictionless_deposition" ? preparation_max_top_ups + 2 : 1;
+  e.settle_steps = settlings * (b.settle_time_max + b.settle_damping_time_max) / b.dt;
   e.test_steps = (b.load_ramp_time + b.load_hold_time + b.shear_distance / b.shear_speed) / b.dt;
   const double tests = double(c.normal_loads.size()) * c.seeds;
   // Per particle: its state and ~20 neighbour pairs with their history; the samples and the running tests.

@@ -20,7 +20,9 @@ constexpr char magic[] = "SHEARBOX-SAMPLE";
 constexpr char test_magic[] = "SHEARBOX-TEST\0\0";  // same length as the sample's
 // 2: the energy audit; 3: a header with the payload's size and CRC-32 and the configuration's CRC-32,
 // and the rolling-resistance setting (a reloaded sample had lost it).
-constexpr std::uint32_t version = 3;
+// 4: the sample report field by field (no padding bytes in the file), with the porosity in the rings and
+// the settling after friction is restored.
+constexpr std::uint32_t version = 4;
 
 std::uint32_t crc32_of(const char* data, std::size_t n) {
   uLong crc = crc32(0L, Z_NULL, 0);
@@ -98,6 +100,29 @@ struct Reader {
     return s;
   }
 };
+// The sample report, field by field: its bools would leave padding bytes of no defined value in the file.
+void write_report(Writer& w, const SampleReport& r) {
+  w.pod(r.particles);
+  for (double v : {r.solid_volume_m3, r.bed_height_m, r.porosity, r.porosity_in_rings, r.porosity_lower_ring, r.settle_time_s, r.damped_time_s,
+                   r.final_max_speed, r.friction_restored_settle_s})
+    w.pod(v);
+  w.pod(r.settled_by_gravity);
+  w.pod(r.settled);
+  w.pod(r.bonds_formed);
+  w.pod(r.top_ups);
+}
+SampleReport read_report(Reader& r) {
+  SampleReport s;
+  s.particles = r.pod<std::size_t>();
+  for (double* v : {&s.solid_volume_m3, &s.bed_height_m, &s.porosity, &s.porosity_in_rings, &s.porosity_lower_ring, &s.settle_time_s,
+                    &s.damped_time_s, &s.final_max_speed, &s.friction_restored_settle_s})
+    *v = r.pod<double>();
+  s.settled_by_gravity = r.pod<bool>();
+  s.settled = r.pod<bool>();
+  s.bonds_formed = r.pod<std::size_t>();
+  s.top_ups = r.pod<std::size_t>();
+  return s;
+}
 }  // namespace
 
 struct StateCodec {
@@ -281,7 +306,7 @@ void save_framed(const std::string& path, const char* file_magic, const std::str
 void save_sample(const std::string& path, const Sample& sample, const std::string& config_text) {
   Writer w;
   w.str(config_text);
-  w.pod(sample.report);
+  write_report(w, sample.report);
   StateCodec::write(w, sample.system);
   save_framed(path, magic, config_text, w);
 }
@@ -323,7 +348,7 @@ Sample load_sample(const std::string& path, std::string* config_text) {
   Sample s;
   const std::string cfg = r.str();
   if (config_text) *config_text = cfg;
-  s.report = r.pod<SampleReport>();
+  s.report = read_report(r);
   StateCodec::read(r, s.system);
   if (r.at != r.data.size()) throw std::runtime_error(path + ": trailing bytes after the sample");
   return s;

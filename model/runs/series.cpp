@@ -202,6 +202,10 @@ json summary_json(const io::SeriesConfig& cfg, const std::vector<Sample>& sample
   for (int s = 0; s < nseed; ++s) {
     const auto& r = samples[s].report;
     samp.push_back({{"seed", cfg.box.seed + s}, {"particles", r.particles}, {"porosity", r.porosity},
+                    {"porosity_in_rings", r.porosity_in_rings}, {"porosity_lower_ring", r.porosity_lower_ring},
+                    {"preparation", cfg.box.preparation},
+                    {"friction_restored_settling_s", r.friction_restored_settle_s},
+                    {"top_ups", r.top_ups},
                     {"bed_height_m", r.bed_height_m}, {"settled", r.settled}, {"settled_by_gravity", r.settled_by_gravity},
                     {"gravity_settling_s", r.settle_time_s}, {"damped_settling_s", r.damped_time_s},
                     {"final_max_speed_m_s", r.final_max_speed}, {"bonds_formed", r.bonds_formed}});
@@ -392,10 +396,10 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
     }
     const auto& r = samples[s].report;
     std::lock_guard<std::mutex> lk(print);
-    say(formatted("  sample seed %u%s: %zu spheres, bed %.2f mm, porosity %.3f, settled %s after %.2f s gravity + %.2f s "
+    say(formatted("  sample seed %u%s: %zu spheres, bed %.2f mm, porosity %.3f (%.3f in the rings), settled %s after %.2f s gravity + %.2f s "
                   "damped (max speed %.1e m/s), %zu bonds",
                   one.box.seed, reused ? " (reused)" : "", r.particles, r.bed_height_m * 1e3, r.porosity,
-                  r.settled ? "yes" : "NO", r.settle_time_s, r.damped_time_s, r.final_max_speed, r.bonds_formed));
+                  r.porosity_in_rings, r.settled ? "yes" : "NO", r.settle_time_s, r.damped_time_s, r.final_max_speed, r.bonds_formed));
   }));
 
   // Phase 2: every (packing, load) test; each writes its own folder as soon as it finishes.
