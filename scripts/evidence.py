@@ -12,14 +12,18 @@ import tomllib
 
 run = sys.argv[1]
 s = json.load(open(os.path.join(run, "summary.json")))
-cfg_ring = 0.0127
+cfg = tomllib.load(open(os.path.join(run, "config.toml"), "rb"))
+# bed_height_loaded_m is the disk's plate; a disk faced with spheres touches the bed 2.001 sphere radii
+# lower (the face spheres and their gaps of 1e-3 radius, docs/theory.md, the rig).
+face = 2.001 * cfg["geometry"]["disk_sphere_radius"] if cfg["geometry"].get("disk_face") == "spheres" else 0.0
+bed_loaded = {l["normal_load_N"]: l["bed_height_loaded_m"] - face for l in s["loads"]}
 print("| N [N] | peak [N] (sd) | peaked before 8 mm | bed under load [mm] | bonds at shear start | crossing shear plane | broken in shear | ring | rim | disk | bonds across plane |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")
 for l in s["loads"]:
     a = l["at_peak"]
     tot = a["force_ring_N"] + a["force_rim_N"] + a["force_disk_N"]
     print(f"| {l['normal_load_N']:.0f} | {l['peak_shear_force_N']:.1f} ({l['peak_shear_force_sd_N']:.1f}) | "
-          f"{'yes' if l['peaked_before_end'] else 'no'} | {1e3 * l['bed_height_loaded_m']:.2f} | {l['bonds_at_shear_start']} | "
+          f"{'yes' if l['peaked_before_end'] else 'no'} | {1e3 * bed_loaded[l['normal_load_N']]:.2f} | {l['bonds_at_shear_start']} | "
           f"{l['bonds_crossing_shear_plane']} | {l['bonds_broken_in_shear']} | {100 * a['force_ring_N'] / tot:.0f} % | "
           f"{100 * a['force_rim_N'] / tot:.0f} % | {100 * a['force_disk_N'] / tot:.0f} % | {a['bond_shear_N']:.2f} N |")
 mc = s.get("mohr_coulomb")
@@ -33,13 +37,12 @@ for smp in s["samples"]:
           f"settled {smp['settled']}, {smp['bonds_formed']} bonds")
 # Inertial number I = gamma_dot d / sqrt(P / rho) (GDR MiDi 2004), gamma_dot = v / (bed height under load),
 # d = mean diameter of a radius-uniform distribution, P = N / A: I < 1e-3 is the quasi-static regime.
-cfg = tomllib.load(open(os.path.join(run, "config.toml"), "rb"))
 v = cfg["protocol"]["shear_speed"]
 d = cfg["particles"]["radius_min"] + cfg["particles"]["radius_max"]
 rho = cfg["material"]["density"]
 area = 3.14159265358979 * cfg["geometry"]["box_radius"] ** 2
 print(f"\nshear speed {v * 1e3:.2f} mm/s; inertial number per load: " + ", ".join(
-    f"{l['normal_load_N']:.0f} N: {v / l['bed_height_loaded_m'] * d / (l['normal_load_N'] / area / rho) ** 0.5:.2e}"
+    f"{l['normal_load_N']:.0f} N: {v / bed_loaded[l['normal_load_N']] * d / (l['normal_load_N'] / area / rho) ** 0.5:.2e}"
     for l in s["loads"]))
 heights = []
 for f in glob.glob(os.path.join(run, "*", "breaks.csv")) + glob.glob(os.path.join(run, "*", "seed_*", "breaks.csv")):

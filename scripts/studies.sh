@@ -5,15 +5,19 @@
 #   disk_fixed_in_x              the loading disk does not move with the upper ring
 #   contact_radius_1.3           contact radius 1.3 R (the paper's text) instead of 4/3 R (Table 1)
 #   fill_to_rings                fewer spheres (fill porosity 0.55): the settled bed just fills both rings
-# Usage: bash scripts/studies.sh OUTDIR [SHEARBOX_BINARY]
+# The kept results (validation/results/studies/) were measured with the earlier default configuration;
+# rerun them with: bash scripts/studies.sh OUTDIR ./build/shearbox --config data/configurations/gravity_fill_plate.toml
+# The choices of the paper configuration are studied by scripts/decision_table.sh.
+# Usage: bash scripts/studies.sh OUTDIR [SHEARBOX_BINARY [OPTIONS FOR EVERY RUN...]]
 set -euo pipefail
-out=${1:?usage: scripts/studies.sh OUTDIR [SHEARBOX_BINARY]}
+out=${1:?usage: scripts/studies.sh OUTDIR [SHEARBOX_BINARY [OPTIONS...]]}
 bin=${2:-./build/shearbox}
+extra=("${@:3}")
 mkdir -p "$out"
 run() {
   local name=$1; shift
   echo "== $name: $*"
-  "$bin" series --quiet --out "$out/$name" "$@" | sed -n '/Table 2/,/friction angle/p'
+  "$bin" series --quiet --out "$out/$name" "${extra[@]}" "$@" | sed -n '/Table 2/,/friction angle/p'
 }
 run rate_1.66 --set protocol.shear_speed=1.66e-3
 run rate_3.32 --set protocol.shear_speed=3.32e-3

@@ -56,3 +56,21 @@ add_test(NAME "series: output folders, saved samples and checkpoints are guarded
                  ${PROJECT_SOURCE_DIR}/data/golden/small.toml ${CMAKE_CURRENT_BINARY_DIR}/run_folder_guards)
 set_tests_properties("series: output folders, saved samples and checkpoints are guarded" PROPERTIES
                      LABELS "validation;reliability;medium" TIMEOUT 600)
+
+# The gated comparison with the paper's Tables 2 and 3 (docs/validation.md, the paper configuration).
+# In CI: the kept full run (validation/results/paper_config/) meets the gate and was made with today's
+# default configuration. The full run itself (three packings, the full protocol: about 20 minutes on two
+# cores) is registered with -DSHEARBOX_FULL_VALIDATION=ON; `ctest -L paper_gate` then runs both.
+add_test(NAME "validation: the kept paper-configuration run meets the gate"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/paper_gate.sh $<TARGET_FILE:shearbox> ${PROJECT_SOURCE_DIR}
+                 kept ${CMAKE_CURRENT_SOURCE_DIR}/results/paper_config)
+set_tests_properties("validation: the kept paper-configuration run meets the gate" PROPERTIES
+                     LABELS "validation;paper_gate;fast" TIMEOUT 60)
+option(SHEARBOX_FULL_VALIDATION "Register the full paper-configuration series and its gate (about 20 minutes)" OFF)
+if(SHEARBOX_FULL_VALIDATION)
+  add_test(NAME "validation: the paper configuration meets the gate (full series, 3 packings)"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/paper_gate.sh $<TARGET_FILE:shearbox> ${PROJECT_SOURCE_DIR}
+                   full ${CMAKE_CURRENT_BINARY_DIR}/paper_gate_full)
+  set_tests_properties("validation: the paper configuration meets the gate (full series, 3 packings)" PROPERTIES
+                       LABELS "validation;paper_gate;nightly" TIMEOUT 3600)
+endif()

@@ -55,9 +55,14 @@ TEST_CASE("golden shear-box time series", "[regression]") {
 // The in-process half of the kill-and-resume test (label validation; the sanitizer run keeps to the
 // golden run above): a test checkpointed at a step in each phase, saved, reloaded and continued gives
 // the uninterrupted records bit for bit.
+// Both disk faces: the disk of spheres is particles of the state, moved by the disk.
 TEST_CASE("a checkpointed, reloaded and continued shear test gives the same bits", "[validation]") {
   const std::string dir = std::string(SHEARBOX_DATA_DIR) + "/golden/";
-  const auto cfg = dem::io::read_series(dem::io::parse_toml(dir + "small.toml"));
+  auto cfg = dem::io::read_series(dem::io::parse_toml(dir + "small.toml"));
+  const std::string face = GENERATE(as<std::string>{}, "plate", "spheres");
+  INFO("geometry.disk_face = " << face);
+  cfg.box.disk_face = face;
+  cfg.box.disk_sphere_radius = cfg.box.radius_min;
   const dem::Sample s = dem::prepare_sample(cfg.box);
   const dem::ShearResult r = dem::run_shear_test(s, cfg.box, cfg.normal_loads.at(0));
   const std::string file = (std::filesystem::temp_directory_path() / "shearbox_checkpoint.state").string();

@@ -29,7 +29,7 @@ struct ShearBoxConfig {
   // "spheres", the plate faced with one hexagonal layer of spheres of disk_sphere_radius that move with
   // it, without contacts among them and touching the soil as soil spheres do: the paper's "disk made
   // of spherical elements".
-  std::string disk_face = "plate";
+  std::string disk_face = "spheres";
   double disk_sphere_radius = 0.002;  // [m]
   double sleeve_height = 0.08;     // upper-ring wall height above the shear plane (holds the loose fill)
   // Particles
@@ -42,7 +42,7 @@ struct ShearBoxConfig {
   //   "gravity_fill": the loose fill falls and settles with the contact friction of the test;
   //   "frictionless_deposition": it falls and settles with every friction coefficient at 0 (a dense,
   //   near random-close bed), then friction is restored and the bed settled again.
-  std::string preparation = "gravity_fill";
+  std::string preparation = "frictionless_deposition";
   unsigned seed = 1;
   // Material and contact (Table 1)
   Material soil{"soil", 2.0 * 2.88e6 * 1.3, 0.3, 1800.0};  // E from G = 2.88 MPa, nu = 0.3

@@ -11,6 +11,7 @@ const dem::Sample& shear_box_sample(bool bonded) {
   auto it = cache.find(bonded);
   if (it == cache.end()) {
     dem::ShearBoxConfig c;
+    c.preparation = "gravity_fill";  // the bed the benchmarks and the peer race were measured on
     c.bonds_enabled = bonded;
     it = cache.emplace(bonded, dem::prepare_sample(c)).first;
   }

@@ -20,8 +20,8 @@ constexpr char magic[] = "SHEARBOX-SAMPLE";
 constexpr char test_magic[] = "SHEARBOX-TEST\0\0";  // same length as the sample's
 // 2: the energy audit; 3: a header with the payload's size and CRC-32 and the configuration's CRC-32,
 // and the rolling-resistance setting (a reloaded sample had lost it).
-// 4: the sample report field by field (no padding bytes in the file), with the porosity in the rings and
-// the settling after friction is restored.
+// 4: the sample report and the bond breaks field by field (no padding bytes in the file), the report
+// with the porosity in the rings and the settling after friction is restored.
 constexpr std::uint32_t version = 4;
 
 std::uint32_t crc32_of(const char* data, std::size_t n) {
@@ -44,7 +44,7 @@ std::string hex(std::uint32_t v) {
 // no alignment padding: Vec3 is declared DontAlign) and the plain structs built from it.
 template <class T>
 constexpr bool bitwise = std::is_trivially_copyable_v<T> || std::is_same_v<T, Vec3> || std::is_same_v<T, ContactHistory> ||
-                         std::is_same_v<T, BondBreak> || std::is_same_v<T, ShearRecord>;
+                         std::is_same_v<T, ShearRecord>;
 static_assert(sizeof(Vec3) == 3 * sizeof(double));
 
 struct Writer {
@@ -100,6 +100,37 @@ struct Reader {
     return s;
   }
 };
+// Bond breaks, field by field (the struct has padding after its failure mode).
+void write_breaks(Writer& w, const std::vector<BondBreak>& v) {
+  w.pod<std::uint64_t>(v.size());
+  for (const BondBreak& b : v) {
+    w.pod(b.time);
+    w.pod(b.i);
+    w.pod(b.j);
+    w.pod(b.mode);
+    w.pod(b.sigma);
+    w.pod(b.tau);
+    w.pod(b.position);
+  }
+}
+std::vector<BondBreak> read_breaks(Reader& r) {
+  const auto n = r.pod<std::uint64_t>();
+  constexpr std::size_t bytes = 8 + 4 + 4 + 1 + 8 + 8 + 24;
+  if (n > (r.data.size() - r.at) / bytes) throw std::runtime_error(r.path + ": corrupt array size");
+  std::vector<BondBreak> v(n);
+  for (BondBreak& b : v) {
+    b.time = r.pod<double>();
+    b.i = r.pod<std::uint32_t>();
+    b.j = r.pod<std::uint32_t>();
+    b.mode = r.pod<BondFailure>();
+    if (static_cast<std::uint8_t>(b.mode) > static_cast<std::uint8_t>(BondFailure::shear_twist))
+      throw std::runtime_error(r.path + ": corrupt bond break");
+    b.sigma = r.pod<double>();
+    b.tau = r.pod<double>();
+    b.position = r.pod<Vec3>();
+  }
+  return v;
+}
 // The sample report, field by field: its bools would leave padding bytes of no defined value in the file.
 void write_report(Writer& w, const SampleReport& r) {
   w.pod(r.particles);
@@ -177,7 +208,7 @@ struct StateCodec {
     w.vec(b.shear);
     w.vec(b.bending);
     w.vec(b.intact);
-    w.vec(b.breaks);
+    write_breaks(w, b.breaks);
     const NeighbourList& n = s.neighbours_;
     w.pod(n.skin);
     w.vec(n.pairs_);
@@ -261,7 +292,7 @@ struct StateCodec {
     b.shear = r.vec<Vec3>();
     b.bending = r.vec<Vec3>();
     b.intact = r.vec<std::uint8_t>();
-    b.breaks = r.vec<BondBreak>();
+    b.breaks = read_breaks(r);
     b.incidence.build(b.pair, p.size());
     NeighbourList& n = s.neighbours_;
     n.skin = r.pod<double>();
@@ -366,7 +397,7 @@ void save_shear_state(const std::string& path, const ShearTestState& st, const s
   for (std::size_t v : {res.bonds_at_shear_start, res.bonds_crossing_plane, res.bonds_formed_at_load, res.max_escaped})
     w.pod<std::uint64_t>(v);
   w.vec(res.records);
-  w.vec(res.breaks);
+  write_breaks(w, res.breaks);
   StateCodec::write(w, st.system);
   save_framed(path, test_magic, config_text, w);
 }
@@ -388,7 +419,7 @@ ShearTestState load_shear_state(const std::string& path, std::string* config_tex
   for (std::size_t* v : {&res.bonds_at_shear_start, &res.bonds_crossing_plane, &res.bonds_formed_at_load, &res.max_escaped})
     *v = r.pod<std::uint64_t>();
   res.records = r.vec<ShearRecord>();
-  res.breaks = r.vec<BondBreak>();
+  res.breaks = read_breaks(r);
   StateCodec::read(r, st.system);
   if (r.at != r.data.size()) throw std::runtime_error(path + ": trailing bytes after the checkpoint");
   if (st.breaks_before > st.system.bonds.breaks.size()) throw std::runtime_error(path + ": corrupt break count");

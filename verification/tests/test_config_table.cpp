@@ -54,6 +54,8 @@ TEST_CASE("configuration table: a changed value of any key round-trips through t
     const auto v = other_value(p, p.get(c));
     REQUIRE(p.refuse(v).empty());
     p.set(c, v);
+    // A cross-key rule of the rig: a disk held in x must be a plate (the default disk is of spheres).
+    if (p.name() == "protocol.disk_moves_with_ring") c.box.disk_face = "plate";
     dem::io::SeriesConfig back;
     REQUIRE_NOTHROW(back = reread(dem::io::to_toml(c)));
     CHECK(dem::io::format_value(p, p.get(back)) == dem::io::format_value(p, v));
