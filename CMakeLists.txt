@@ -15,6 +15,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # no -ffast-math, and no fused multiply-add contraction, so that 1 and 2 threads agree bit for bit.
 # -fno-math-errno only lets sqrt be one instruction (no errno path); it changes no result.
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
+# The libraries are linked into the Python module too (apps/python), so they are position independent;
+# -fno-semantic-interposition keeps GCC inlining across functions of a library as it does without -fPIC.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)

@@ -168,3 +168,9 @@ add_test(NAME cli.export_read_by_lammps
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/lammps_read_test.py $<TARGET_FILE:shearbox>
           ${PROJECT_SOURCE_DIR}/data/golden/small.toml ${CMAKE_CURRENT_BINARY_DIR}/lammps_read)
 set_tests_properties(cli.export_read_by_lammps PROPERTIES LABELS "verification;fast" TIMEOUT 300)
+
+# The Python module and its pytest suite (docs/python.md).
+option(SHEARBOX_PYTHON "Build the Python module (needs pybind11-dev and python3-dev)" ON)
+if(SHEARBOX_PYTHON)
+  add_subdirectory(python)
+endif()
