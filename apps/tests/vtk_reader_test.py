@@ -5,6 +5,8 @@ Runs a short series of the golden small rig with VTK frames, then for every fram
 bonds.pvd and walls.pvd: the file parses (binary appended, zlib-compressed arrays), has one point per
 particle of the sample, ids 0 ... n-1, diameter = 2 radius within the configured radii, points inside
 the box; bonds are lines between valid particles with intact flags 0/1; walls are the rig's six.
+Then the same with output.vtk_phases = "all": the loading frames precede the shear frames at negative
+times, and the settling of the sample is a series of its own in samples/, ending with its bonds.
 Usage: vtk_reader_test.py SHEARBOX CONFIG WORKDIR
 """
 import json
@@ -88,6 +90,31 @@ def main(shearbox, config, work):
     if not times["particles"] == times["bonds"] == times["walls"]:
         fail("the three .pvd series have different times")
     print(f"PASS: {len(times['particles'])} frames of {n} particles and {bonds_formed} bonds read by VTK")
+
+    every = work / "every_phase"
+    subprocess.run([shearbox, "series", "--config", config, "--set", "protocol.shear_distance=4e-4",
+                    "--set", "output.vtk_interval=0.02", "--set", 'output.vtk_phases="all"', "--quiet",
+                    "--out", str(every)], check=True, stdout=subprocess.DEVNULL)
+    for folder, prefix, phases in ((every / "100", "", ("load", "step")), (every / "samples", "seed_7_", ("step",))):
+        for kind in ("particles", "bonds", "walls"):
+            sets = ET.parse(folder / f"{prefix}{kind}.pvd").getroot().find("Collection").findall("DataSet")
+            t = [float(d.get("timestep")) for d in sets]
+            if t != sorted(t) or len(set(t)) != len(t):
+                fail(f"{folder}/{prefix}{kind}.pvd: times {t} do not increase")
+            names = [d.get("file") for d in sets]
+            for phase in phases:
+                if not any(f"/{phase}_" in f for f in names):
+                    fail(f"{folder}/{prefix}{kind}.pvd has no {phase} frames")
+            if folder.name == "100" and not all((x < 0) == ("/load_" in f) for x, f in zip(t, names)):
+                fail(f"{folder}/{kind}.pvd: load frames must be the ones at negative times")
+            frames = [read(folder / f) for f in names]
+            if kind == "particles" and any(f.GetNumberOfPoints() != n for f in frames):
+                fail(f"{folder}/{prefix}particles.pvd: a frame without the sample's {n} particles")
+            if kind == "bonds" and folder.name == "samples":
+                lines = [f.GetNumberOfLines() for f in frames]
+                if lines[0] != 0 or lines[-1] != bonds_formed:
+                    fail(f"settling frames: bonds {lines[0]} ... {lines[-1]}, expected 0 ... {bonds_formed}")
+        print(f"PASS: {len(t)} frames in {folder}")
 
 
 if __name__ == "__main__":

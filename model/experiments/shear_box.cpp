@@ -217,7 +217,8 @@ double ring_region_porosity(const Particles& p, double radius, double height) {
   return 1.0 - solid / (pi * radius * radius * height);
 }
 
-Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop) {
+Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop, const SnapshotFn& snapshot,
+                      double snapshot_interval) {
   validate(c);
   Sample out;
   System& s = out.system;
@@ -291,10 +292,19 @@ Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop) {
   // phase (reported). Returns whether the bed settled.
   SampleReport& rep = out.report;
   const auto chunk = 100;
+  const bool snapshots = snapshot && snapshot_interval > 0.0;
+  double next_snapshot = s.time;
+  auto take_snapshot = [&] {
+    if (!snapshots || s.time < next_snapshot) return;
+    snapshot(s, s.time);
+    next_snapshot += snapshot_interval * std::ceil((s.time - next_snapshot) / snapshot_interval + 1e-9);
+  };
+  take_snapshot();
   auto run_chunk = [&] {
     if (stop && stop->load(std::memory_order_relaxed)) throw Interrupted("sample preparation stopped on request");
     s.run(chunk);
     if (const std::size_t n = escaped_count(s, c); n > 0) throw escape_error(s, c, n, "sample preparation");
+    take_snapshot();
   };
   auto settle = [&](bool& by_gravity, double& damped_time) {
     const double t0 = s.time;
@@ -346,6 +356,7 @@ Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop) {
   rep.porosity_in_rings = ring_region_porosity(s.particles, Rb, 2.0 * h);
   rep.porosity_lower_ring = ring_region_porosity(s.particles, Rb, h);
   if (c.bonds_enabled && c.bond_stage == "after_settling") rep.bonds_formed = form_bonds(s.bonds, s.particles, c.bond);
+  if (snapshots) snapshot(s, s.time);  // the finished sample, with its bonds
   return out;
 }
 
@@ -419,8 +430,13 @@ void continue_shear_test(ShearTestState& st, const ShearBoxConfig& c, const Shea
   auto t0 = clock::now();
   if (st.phase == ShearTestState::Phase::load) {
     const std::uint64_t first_load = st.step;
+    const auto load_snap_every =
+        hooks.load_snapshot && hooks.snapshot_interval > 0.0
+            ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(hooks.snapshot_interval / c.dt)))
+            : 0;
     for (std::uint64_t k = first_load; k < ramp + hold; ++k) {
       pause_point(k);
+      if (load_snap_every && k % load_snap_every == 0) hooks.load_snapshot(s, (double(k) - double(ramp + hold)) * c.dt);
       disk.step(s, load * std::min(1.0, double(k + 1) / double(std::max<std::uint64_t>(ramp, 1))));
       if (k % 2000 == 0) {
         report("load", double(k) / double(ramp + hold), t0, k - first_load);
@@ -516,7 +532,7 @@ void continue_shear_test(ShearTestState& st, const ShearBoxConfig& c, const Shea
 ShearResult run_shear_test(const Sample& sample, const ShearBoxConfig& c, double load, const ProgressFn& progress,
                            const SnapshotFn& snapshot, double snapshot_interval) {
   ShearTestState st = start_shear_test(sample, c, load);
-  continue_shear_test(st, c, {progress, snapshot, snapshot_interval, {}, {}, nullptr});
+  continue_shear_test(st, c, {progress, snapshot, snapshot_interval, {}, {}, nullptr, {}});
   return std::move(st.result);
 }
 

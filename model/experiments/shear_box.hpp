@@ -128,9 +128,15 @@ struct Sample {
   SampleReport report;
 };
 
+// Called every snapshot_interval seconds with the system and the time of the phase it is in.
+using SnapshotFn = std::function<void(const System&, double)>;
+
 // Fills, settles and (for bond_stage = after_settling) bonds a sample. Deterministic for a given seed.
 // When *stop becomes true it throws Interrupted (a preparation is short and is redone on resume).
-Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop = nullptr);
+// snapshot (optional): called at the start and every snapshot_interval seconds of settling (the time
+// since the fill was placed), and once for the finished sample.
+Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop = nullptr, const SnapshotFn& snapshot = {},
+                      double snapshot_interval = 0.0);
 
 struct ShearRecord {
   double time_s, shear_displacement_m, shear_force_N, fixed_part_force_N, normal_force_N, disk_height_m,
@@ -160,8 +166,6 @@ struct Progress {
   double shear_force_N, normal_force_N;
 };
 using ProgressFn = std::function<void(const Progress&)>;
-// Called during the shear phase every snapshot_interval seconds with the system and the shear time.
-using SnapshotFn = std::function<void(const System&, double)>;
 
 // A shear test in progress: everything needed to continue it bit for bit, so that a checkpoint of it
 // and a resumed run give exactly the numbers of an uninterrupted one.
@@ -179,13 +183,16 @@ struct ShearTestState {
 
 struct ShearHooks {
   ProgressFn progress;
-  SnapshotFn snapshot;
-  double snapshot_interval = 0.0;  // [s] of shear time; 0 = no snapshots
+  SnapshotFn snapshot;              // during the shear, with the shear time (0 at its start)
+  double snapshot_interval = 0.0;  // [s] of simulated time; 0 = no snapshots
   // Asked between steps (where the state is consistent); when it returns true, checkpoint(state) is called.
   std::function<bool()> checkpoint_due;
   std::function<void(const ShearTestState&)> checkpoint;
   // When it becomes true, the test writes a checkpoint and throws Interrupted.
   const std::atomic<bool>* stop = nullptr;
+  // During the load phase (optional), every snapshot_interval from its start, with the time to the start
+  // of the shear (negative), so that load and shear frames make one increasing series.
+  SnapshotFn load_snapshot;
 };
 
 // A copy of the sample, ready to be loaded with normal_load_N and sheared.

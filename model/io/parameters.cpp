@@ -237,8 +237,15 @@ std::vector<Parameter> make_table() {
                       [](auto& c) -> auto& { return c.threads; }));
   // [output]
   t.push_back(number("output", "vtk_interval", "s", closed(0, 1000), R,
-                     "VTK snapshots (particles, bonds, walls; .pvd series) during the shear; 0 = none",
+                     "VTK snapshots (particles, bonds, walls; .pvd series) every this many seconds of simulated time; 0 = none",
                      [](auto& c) -> auto& { return c.vtk_interval; }));
+  t.push_back(choice("output", "vtk_phases", {"shear", "load_and_shear", "all"}, R,
+                     "phases with VTK frames: \"shear\", \"load_and_shear\" (the loading too, at negative times "
+                     "before the shear) or \"all\" (the settling of each prepared sample too, in samples/)",
+                     [](auto& c) -> auto& { return c.vtk_phases; }));
+  t.push_back(choice("output", "figure_axes", {"force", "stress"}, R,
+                     "figures in forces [N] (\"force\") or in stresses on the Mohr-Coulomb area [kPa] (\"stress\")",
+                     [](auto& c) -> auto& { return c.figure_axes; }));
   return t;
 }
 

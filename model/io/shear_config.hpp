@@ -18,7 +18,9 @@ struct SeriesConfig {
   std::string area = "d64";      // shear area for Mohr-Coulomb: "d64" (stated box), "d60" (what Table 3 implies), "box" (pi box_radius^2)
   int peak_window = 5;           // records in the centred moving average of the peak
   int threads = 2;               // threads in all: tests run in parallel, one thread each
-  double vtk_interval = 0.0;     // [s] VTK snapshots during the shear (0 = none)
+  double vtk_interval = 0.0;     // [s] VTK snapshots (0 = none)
+  std::string vtk_phases = "shear";  // phases with VTK frames: "shear", "load_and_shear" or "all" (settling too)
+  std::string figure_axes = "force";  // figures in forces [N] ("force") or stresses on the shear area [kPa] ("stress")
 };
 
 std::string default_shear_toml();

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <optional>
 #include <sstream>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -76,6 +77,11 @@ bool on_paper_rig(const io::SeriesConfig& cfg) {
 // (two loads or more); the paper's points and lines only on the paper's rig.
 std::string figures_script(const io::SeriesConfig& cfg, const analysis::SeriesPeaks& pk) {
   const auto& loads = cfg.normal_loads;
+  // Forces in N, or (figure_axes = "stress") stresses in kPa on the Mohr-Coulomb area: k = 1e-3 / A.
+  const bool stress = cfg.figure_axes == "stress";
+  const double k_force = stress ? 1e-3 / io::shear_area(cfg) : 1.0;
+  const std::string force_unit = stress ? "[kPa]" : "[N]";
+  const std::string scaled_force = stress ? "($3*" + io::format_number(k_force) + ")" : "3";
   auto curves = [&](const char* column) {
     std::ostringstream o;
     for (std::size_t k = 0; k < loads.size(); ++k)
@@ -92,24 +98,28 @@ std::string figures_script(const io::SeriesConfig& cfg, const analysis::SeriesPe
   std::ostringstream g;
   g << "set terminal pngcairo size 900,600\nset datafile separator ','\nset key top left\nset grid\n";
   g << "set output 'shear_force.png'\nset xlabel 'shear displacement [mm]'\n"
-    << "set ylabel 'shear force [N]'\nset title 'Shear force against displacement (cf. the paper, Fig. 4)'\nplot "
-    << curves("3");
+    << "set ylabel '" << (stress ? "shear stress " : "shear force ") << force_unit
+    << "'\nset title 'Shear " << (stress ? "stress" : "force") << " against displacement (cf. the paper, Fig. 4)'\nplot "
+    << curves(scaled_force.c_str());
   g << "\nset output 'dilation.png'\nset ylabel 'dilation of the disk [mm]'\n"
     << "set title 'Dilation (disk height change) against displacement'\nplot " << curves("($5*1000)");
   const bool paper_rig = on_paper_rig(cfg);
   const double max_load = *std::max_element(loads.begin(), loads.end());
-  const double x_max = 1.15 * (paper_rig ? std::max(max_load, paper::loads_N.back()) : max_load);
-  g << "\nset output 'mohr_coulomb.png'\nset xlabel 'normal load [N]'\nset ylabel 'peak shear force [N]'\n"
+  const double x_max = 1.15 * (paper_rig ? std::max(max_load, paper::loads_N.back()) : max_load) * k_force;
+  const std::string k = io::format_number(k_force);
+  g << "\nset output 'mohr_coulomb.png'\nset xlabel '" << (stress ? "normal stress " : "normal load ") << force_unit
+    << "'\nset ylabel '" << (stress ? "peak shear stress " : "peak shear force ") << force_unit << "'\n"
     << "set title 'Mohr-Coulomb (cf. the paper, Fig. 5); error bars: sd over packings'\nset xrange [0:" << x_max
     << "]\nset yrange [0:*]\nplot ";
   if (pk.fitted) {
     const auto& mc = pk.envelope;
     char legend[160];
-    std::snprintf(legend, sizeof legend, "ours: c = %.3g Pa, phi = %.2f deg, R^2 = %.3f", mc.cohesion_Pa,
+    std::snprintf(legend, sizeof legend, "ours: c = %.4g kPa, phi = %.2f deg, R^2 = %.3f", mc.cohesion_Pa * 1e-3,
                   mc.friction_angle_deg, mc.r_squared);
-    g << mc.intercept_N << " + " << mc.slope << "*x lw 2 lc 1 title '" << legend << "', ";
+    g << mc.intercept_N * k_force << " + " << mc.slope << "*x lw 2 lc 1 title '" << legend << "', ";
   }
-  g << "'peaks.csv' skip 1 using 1:2:3 with yerrorbars pt 9 ps 1.5 lc 1 title 'our peaks'";
+  g << "'peaks.csv' skip 1 using ($1*" << k << "):($2*" << k << "):($3*" << k
+    << ") with yerrorbars pt 9 ps 1.5 lc 1 title 'our peaks'";
   if (paper_rig) {
     const std::vector<double> paper_loads(paper::loads_N.begin(), paper::loads_N.end());
     // Intercept and slope do not depend on the area.
@@ -117,12 +127,12 @@ std::string figures_script(const io::SeriesConfig& cfg, const analysis::SeriesPe
         analysis::fit_mohr_coulomb(paper_loads, {paper::simulated_peak_N.begin(), paper::simulated_peak_N.end()}, 1.0);
     const auto soil =
         analysis::fit_mohr_coulomb(paper_loads, {paper::measured_peak_N.begin(), paper::measured_peak_N.end()}, 1.0);
-    g << ", " << model.intercept_N << " + " << model.slope << "*x lw 2 dt 2 lc 2 title 'paper model (OLS of Table 2)', "
-      << soil.intercept_N << " + " << soil.slope << "*x lw 2 dt 3 lc 3 title 'measurement (OLS of Table 2)', "
+    g << ", " << model.intercept_N * k_force << " + " << model.slope << "*x lw 2 dt 2 lc 2 title 'paper model (OLS of Table 2)', "
+      << soil.intercept_N * k_force << " + " << soil.slope << "*x lw 2 dt 3 lc 3 title 'measurement (OLS of Table 2)', "
       << "'-' using 1:2 with points pt 7 lc 2 title 'paper model peaks', '-' using 1:2 with points pt 5 lc 3 "
       << "title 'measured peaks'\n";
     for (const auto* column : {&paper::simulated_peak_N, &paper::measured_peak_N}) {
-      for (std::size_t k = 0; k < paper_loads.size(); ++k) g << paper_loads[k] << "," << (*column)[k] << "\n";
+      for (std::size_t l = 0; l < paper_loads.size(); ++l) g << paper_loads[l] * k_force << "," << (*column)[l] * k_force << "\n";
       g << "e\n";
     }
   } else {
@@ -312,6 +322,34 @@ Plan plan(const SeriesOptions& o) {
   return p;
 }
 
+// A ParaView time series of particles, bonds and walls: each frame's three files under `folder`
+// (stem relative to it), then the three .pvd files `<prefix>particles.pvd`, ... rewritten, so that a
+// stopped run leaves series that open. A frame at the time of the previous one replaces it (the
+// finished sample, bonded, after its last settling frame).
+struct VtkSeries {
+  fs::path folder;
+  std::string prefix;
+  std::vector<std::pair<double, std::string>> frames;  // (time, stem)
+  void add(const System& sys, double t, std::string stem) {
+    if (!frames.empty() && frames.back().first == t) {
+      stem = frames.back().second;
+      frames.pop_back();
+    }
+    fs::create_directories((folder / stem).parent_path());
+    io::write_particles_vtp((folder / (stem + "_particles.vtp")).string(), sys);
+    io::write_bonds_vtp((folder / (stem + "_bonds.vtp")).string(), sys);
+    io::write_walls_vtp((folder / (stem + "_walls.vtp")).string(), sys);
+    frames.emplace_back(t, stem);
+    for (const std::string kind : {"particles", "bonds", "walls"}) {
+      std::vector<std::pair<double, std::string>> series;
+      for (const auto& [time, f] : frames) series.emplace_back(time, f + "_" + kind + ".vtp");
+      io::write_pvd((folder / (prefix + kind + ".pvd")).string(), series);
+    }
+  }
+};
+
+std::uint64_t steps_of(double seconds, double dt) { return static_cast<std::uint64_t>(seconds / dt); }
+
 // The configuration of packing s (seed base + s) and its resolved TOML.
 io::SeriesConfig packing(const io::SeriesConfig& cfg, int s) {
   io::SeriesConfig one = cfg;
@@ -390,7 +428,12 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
       samples[s] = io::load_sample(saved.string(), &made_with);
       require_same(saved.string(), made_with, one, {io::Stage::sample}, sample_keys);
     } else {
-      samples[s] = prepare_sample(one.box, stop);
+      VtkSeries settling{dir / "samples", "seed_" + std::to_string(one.box.seed) + "_", {}};
+      const bool frames = cfg.vtk_interval > 0.0 && cfg.vtk_phases == "all";
+      const SnapshotFn snapshot = [&](const System& sys, double t) {
+        settling.add(sys, t, "vtk_seed_" + std::to_string(one.box.seed) + "/step_" + std::to_string(settling.frames.size()));
+      };
+      samples[s] = prepare_sample(one.box, stop, frames ? snapshot : SnapshotFn{}, cfg.vtk_interval);
       io::save_sample(saved.string(), samples[s], io::to_toml(one));
       reused = false;
     }
@@ -404,6 +447,14 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
 
   // Phase 2: every (packing, load) test; each writes its own folder as soon as it finishes.
   std::vector<ShearResult> results(nseed * nload);
+  // Overall progress in steps (load and shear phases of every test), for the series' ETA: the steps
+  // done by this run over the steps it has left, at the rate measured since this phase began.
+  const double load_steps = double(steps_of(cfg.box.load_ramp_time, cfg.box.dt) + steps_of(cfg.box.load_hold_time, cfg.box.dt));
+  const double shear_steps = std::round(cfg.box.shear_distance / cfg.box.shear_speed / cfg.box.dt);
+  const double test_steps = load_steps + shear_steps;
+  std::vector<double> steps_done(nseed * nload, 0.0);
+  double steps_before = 0.0;  // done before this run (resumed tests)
+  const auto tests_start = clock::now();
   side_by_side = std::max(side_by_side, std::max(1, std::min(threads, nseed * nload)));
   collect(runner.for_each(static_cast<std::size_t>(nseed * nload), [&](std::size_t job_index) {
     const int job = static_cast<int>(job_index);
@@ -432,39 +483,53 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
     } else {
       st = start_shear_test(samples[s], c, load);
     }
+    {
+      std::lock_guard<std::mutex> lk(print);
+      steps_done[job] = st.phase == ShearTestState::Phase::done   ? test_steps
+                        : st.phase == ShearTestState::Phase::load ? double(st.step)
+                                                                  : load_steps + double(st.step);
+      steps_before += steps_done[job];
+    }
 
     ShearHooks hooks;
     hooks.progress = [&, job, load, seed = c.seed](const Progress& pr) {
-      if (o.quiet || !(pr.steps_per_s > 0.0)) return;  // nothing measured yet at the start of a phase
       std::lock_guard<std::mutex> lk(print);
+      steps_done[job] = std::string_view(pr.phase) == "load" ? pr.fraction * load_steps : load_steps + pr.fraction * shear_steps;
+      if (o.quiet || !(pr.steps_per_s > 0.0)) return;  // nothing measured yet at the start of a phase
       const auto now = clock::now();
       if (std::chrono::duration<double>(now - last_print[job]).count() < 10.0) return;
       last_print[job] = now;
-      say(formatted("  [%g N, seed %u] %s %3.0f%%  %.0f steps/s  ETA %.0f s  shear %.1f N  normal %.1f N", load, seed,
-                  pr.phase, 100.0 * pr.fraction, pr.steps_per_s, pr.eta_s, pr.shear_force_N, pr.normal_force_N));
+      double done = -steps_before;
+      for (double d : steps_done) done += d;
+      const double left = double(nseed * nload) * test_steps - steps_before - done;
+      const double elapsed = std::chrono::duration<double>(now - tests_start).count();
+      say(formatted("  [%g N, seed %u] %s %3.0f%%  %.0f steps/s  ETA %.0f s  shear %.1f N  normal %.1f N  (series %.0f%%, ETA %.0f s)",
+                    load, seed, pr.phase, 100.0 * pr.fraction, pr.steps_per_s, pr.eta_s, pr.shear_force_N,
+                    pr.normal_force_N, 100.0 * (done + steps_before) / (double(nseed * nload) * test_steps),
+                    done > 0.0 ? elapsed * left / done : 0.0));
     };
     // VTK frames: numbered by shear step, so a resumed run continues the numbering.
     const auto snap_every = cfg.vtk_interval > 0.0
                                 ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(cfg.vtk_interval / c.dt)))
                                 : 1;
-    // Three time series that open together in ParaView: particles.pvd, bonds.pvd, walls.pvd.
-    std::vector<std::pair<double, std::string>> frames;  // (time, stem of the frame's files)
+    // Three time series that open together in ParaView: particles.pvd, bonds.pvd, walls.pvd; the load
+    // frames (vtk/load_<m>, at negative times) before the shear frames (vtk/step_<m>). A resumed test
+    // lists the frames written before its checkpoint and rewrites the ones after it.
+    VtkSeries vtk{test_dir, "", {}};
+    const bool load_frames = cfg.vtk_phases != "shear";
+    const auto load_total = steps_of(c.load_ramp_time, c.dt) + steps_of(c.load_hold_time, c.dt);
+    std::size_t load_count = 0, shear_count = 0;
+    if (load_frames && cfg.vtk_interval > 0.0) {
+      const std::uint64_t load_done = st.phase == ShearTestState::Phase::load ? st.step : load_total;
+      for (std::uint64_t m = 0; m * snap_every < load_done; ++m, ++load_count)
+        vtk.frames.emplace_back((double(m * snap_every) - double(load_total)) * c.dt, "vtk/load_" + std::to_string(m));
+    }
     if (st.phase == ShearTestState::Phase::shear)
-      for (std::uint64_t m = 0; m * snap_every < st.step; ++m)
-        frames.emplace_back(double(m * snap_every) * c.dt, "vtk/step_" + std::to_string(m));
-    hooks.snapshot = [&](const System& sys, double t) {
-      fs::create_directories(test_dir / "vtk");
-      const std::string stem = "vtk/step_" + std::to_string(frames.size());
-      io::write_particles_vtp((test_dir / (stem + "_particles.vtp")).string(), sys);
-      io::write_bonds_vtp((test_dir / (stem + "_bonds.vtp")).string(), sys);
-      io::write_walls_vtp((test_dir / (stem + "_walls.vtp")).string(), sys);
-      frames.emplace_back(t, stem);
-      for (const std::string kind : {"particles", "bonds", "walls"}) {
-        std::vector<std::pair<double, std::string>> series;
-        for (const auto& [time, f] : frames) series.emplace_back(time, f + "_" + kind + ".vtp");
-        io::write_pvd((test_dir / (kind + ".pvd")).string(), series);
-      }
-    };
+      for (std::uint64_t m = 0; m * snap_every < st.step; ++m, ++shear_count)
+        vtk.frames.emplace_back(double(m * snap_every) * c.dt, "vtk/step_" + std::to_string(m));
+    hooks.snapshot = [&](const System& sys, double t) { vtk.add(sys, t, "vtk/step_" + std::to_string(shear_count++)); };
+    if (load_frames)
+      hooks.load_snapshot = [&](const System& sys, double t) { vtk.add(sys, t, "vtk/load_" + std::to_string(load_count++)); };
     hooks.snapshot_interval = cfg.vtk_interval;
     const auto every = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(o.checkpoint_every));
     auto next_checkpoint = clock::now() + every;
@@ -488,6 +553,10 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
       throw;
     }
     results[job] = st.result;
+    {
+      std::lock_guard<std::mutex> lk(print);
+      steps_done[job] = test_steps;
+    }
     io::write_atomic((test_dir / "timeseries.csv").string(), timeseries_csv(results[job]));
     io::write_atomic((test_dir / "breaks.csv").string(), breaks_csv(results[job]));
     if (fs::exists(test_dir / "error.txt")) fs::remove(test_dir / "error.txt");

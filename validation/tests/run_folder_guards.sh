@@ -121,4 +121,21 @@ for f in shear_force.png dilation.png; do
 done
 grep -q "seed_8/timeseries.csv" f2/plots.gp || fail "the second packing is not in the figures"
 echo "figures: every packing drawn"
+
+# 10. Stress axes: the figures in kPa on the Mohr-Coulomb area, the legend's c the summary's in kPa.
+"$bin" series "${short[@]}" --set 'series.normal_loads=[50,100]' --set 'output.figure_axes="stress"' --out s2 > /dev/null
+grep -q "normal stress \[kPa\]" s2/plots.gp && grep -q "shear stress \[kPa\]" s2/plots.gp || fail "no stress axes in plots.gp"
+python3 - s2 <<'PY' || fail "the stress figures do not match summary.json"
+import json, math, re, sys
+s = json.load(open(sys.argv[1] + "/summary.json"))
+g = open(sys.argv[1] + "/plots.gp").read()
+mc = s["mohr_coulomb"]
+c = float(re.search(r"c = ([0-9.e+-]+) kPa", g).group(1))
+assert math.isclose(c, mc["cohesion_Pa"] / 1e3, rel_tol=5e-4), (c, mc["cohesion_Pa"])  # 4 significant digits
+k = 1e-3 / mc["area_m2"]
+assert "($3*%s)" % re.search(r"\(\$3\*([0-9.e+-]+)\)", g).group(1) in g
+assert math.isclose(float(re.search(r"\(\$3\*([0-9.e+-]+)\)", g).group(1)), k, rel_tol=1e-12), k
+PY
+[ -s s2/mohr_coulomb.png ] || fail "mohr_coulomb.png was not drawn"
+echo "figures: stress axes in kPa"
 echo PASS
