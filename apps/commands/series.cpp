@@ -76,7 +76,8 @@ Runner add_series(CLI::App& app, bool* as_default) {
   sub->add_option("--set", o->sets, "Override a key, e.g. --set protocol.shear_distance=0.004 (repeatable)");
   sub->add_option("--seeds", o->seeds, "Packings per load (overrides series.seeds)")->check(CLI::Range(1, 100));
   sub->add_option("--sample", o->sample,
-                  "Reuse a settled, bonded sample saved by an earlier run (RUNDIR/samples/seed_<s>.sample)");
+                  "Reuse a settled, bonded sample saved by an earlier run (RUNDIR/samples/seed_<s>.sample), or start "
+                  "from a packing: a LAMMPS data file (.data, atom_style sphere) or a particle CSV (.csv) of shearbox export");
   sub->add_option("--resume", o->resume,
                   "Continue the run in this folder (its config.toml): finished tests are kept, running ones "
                   "continue from their checkpoints, bit for bit");

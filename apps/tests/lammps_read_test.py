@@ -4,8 +4,12 @@
 Prepares the golden small rig's sample, exports it as a LAMMPS data file and a CSV, lets `lmp` read the
 data file (units si, atom_style sphere) and write every atom's id, position, diameter and mass, and
 checks the count and each value against the CSV (positions to 1e-12 m, diameters and masses to
-1e-12 relative). Usage: lammps_read_test.py SHEARBOX CONFIG WORKDIR
+1e-12 relative). Then back: the data file LAMMPS writes (write_data) and the CSV each go to
+`series --sample`; both give the same packing (identical summaries), whose bed is the exported one's
+after this code settles it again, and packings of another material or outside the rig are refused.
+Usage: lammps_read_test.py SHEARBOX CONFIG WORKDIR
 """
+import json
 import csv
 import math
 import pathlib
@@ -30,7 +34,7 @@ def main(shearbox, config, work):
                    check=True, stdout=subprocess.DEVNULL)
     (work / "in.read").write_text("units si\natom_style sphere\nboundary f f f\nread_data p.data\n"
                                   "write_dump all custom out.dump id x y z diameter mass modify sort id "
-                                  "format float %.17g\n")
+                                  "format float %.17g\nwrite_data back.data\n")
     lmp = subprocess.run(["lmp", "-in", "in.read", "-log", "none", "-screen", "none"], cwd=work, capture_output=True,
                          text=True)
     if lmp.returncode != 0:
@@ -55,6 +59,39 @@ def main(shearbox, config, work):
         if abs(float(m) - mass) > 1e-12 * mass:
             fail(f"atom {i}: mass {m} against {mass}")
     print(f"PASS: LAMMPS read {n} spheres, positions, diameters and masses as exported")
+
+    original = json.loads((run / "summary.json").read_text())
+    summaries = []
+    for name in ("back.data", "p.csv"):
+        out = work / ("from_" + name.replace(".", "_"))
+        subprocess.run([shearbox, "series", "--config", config, "--set", "protocol.shear_distance=2e-4", "--quiet",
+                        "--sample", str(work / name), "--out", str(out)], check=True, stdout=subprocess.DEVNULL)
+        summaries.append(json.loads((out / "summary.json").read_text()))
+        if not (out / "samples" / "seed_7.sample").is_file():
+            fail(f"the run from {name} did not keep its sample for --resume")
+    a, b = summaries
+    if a["samples"] != b["samples"] or a["loads"] != b["loads"]:
+        fail("the LAMMPS data file and the CSV of one packing gave different runs")
+    s0, s1 = original["samples"][0], a["samples"][0]
+    if s1["particles"] != n:
+        fail(f"the imported sample has {s1['particles']} spheres, the packing {n}")
+    if abs(s1["bed_height_m"] - s0["bed_height_m"]) > 0.01 * s0["bed_height_m"]:
+        fail(f"the imported bed is {s1['bed_height_m']} m high, the exported one {s0['bed_height_m']} m")
+    rows = (work / "p.csv").read_text().splitlines()
+    cols = rows[0].split(",")
+    for name, column, value, message in (("dense.csv", "density_kg_m3", lambda v: 2 * float(v), "is not the run's material.density"),
+                                         ("outside.csv", "x_m", lambda v: float(v) + 1.0, "is not inside the rig")):
+        k = cols.index(column)
+        bad = [rows[0]] + [",".join(str(value(f)) if j == k else f for j, f in enumerate(r.split(","))) for r in rows[1:]]
+        (work / name).write_text("\n".join(bad) + "\n")
+        done = subprocess.run([shearbox, "series", "--config", config, "--quiet", "--sample", str(work / name), "--out",
+                               str(work / ("refused_" + name))], capture_output=True, text=True)
+        if done.returncode != 2 or message not in done.stderr or name not in done.stderr:
+            fail(f"--sample {name}: exit {done.returncode}, {done.stderr.strip()!r}; expected exit 2 and '{message}'")
+        if (work / ("refused_" + name)).exists():
+            fail(f"--sample {name} was refused after writing its folder")
+    print(f"PASS: the packing back from LAMMPS (write_data) and from the CSV: {n} spheres, bed "
+          f"{s1['bed_height_m'] * 1e3:.3f} mm (exported {s0['bed_height_m'] * 1e3:.3f} mm); wrong ones refused")
 
 
 if __name__ == "__main__":

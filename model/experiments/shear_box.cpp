@@ -217,16 +217,39 @@ double ring_region_porosity(const Particles& p, double radius, double height) {
   return 1.0 - solid / (pi * radius * radius * height);
 }
 
-Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop, const SnapshotFn& snapshot,
-                      double snapshot_interval) {
+namespace {
+void check_packing(const ShearBoxConfig& c, const Packing& pk) {
+  if (pk.x.size() != pk.radius.size() || pk.x.empty())
+    throw std::invalid_argument("the packing has " + std::to_string(pk.x.size()) + " centres and " +
+                                std::to_string(pk.radius.size()) + " radii; at least one sphere of each is needed");
+  const double top = c.ring_height + c.sleeve_height;
+  for (std::size_t k = 0; k < pk.x.size(); ++k) {
+    const Vec3& x = pk.x[k];
+    const double r = pk.radius[k];
+    if (!(r > 0.0) || !x.allFinite())
+      throw std::invalid_argument("sphere " + std::to_string(k) + " of the packing has radius " + std::to_string(r) +
+                                  " m or a centre that is not finite");
+    // Centres within the rings and the sleeve, as far as a settled sphere's wall overlap allows.
+    const double slack = c.max_overlap_fraction * r;
+    if (std::hypot(x.x(), x.y()) + r > c.box_radius + slack || x.z() - r < -slack || x.z() + r > top + slack)
+      throw std::invalid_argument("sphere " + std::to_string(k) + " of the packing (centre " + std::to_string(x.x()) +
+                                  ", " + std::to_string(x.y()) + ", " + std::to_string(x.z()) + " m, radius " +
+                                  std::to_string(r) + " m) is not inside the rig's rings and sleeve (radius " +
+                                  std::to_string(c.box_radius) + " m, height " + std::to_string(top) + " m)");
+  }
+}
+
+Sample prepare(const ShearBoxConfig& c, const Packing* given, const std::atomic<bool>* stop, const SnapshotFn& snapshot,
+               double snapshot_interval) {
   validate(c);
+  if (given) check_packing(c, *given);
   Sample out;
   System& s = out.system;
   s.law = *make_law(c.law, c.tensile);
   const Material settle_soil = settling_material(c);
   const int soil = s.materials.add(settle_soil);
   const int steel = s.materials.add(wall_material(settle_soil));
-  const bool frictionless = c.preparation == "frictionless_deposition";
+  const bool frictionless = !given && c.preparation == "frictionless_deposition";
   auto set_friction = [&](bool on) {
     s.materials.set_pair_material(soil, soil, {c.restitution, on ? c.friction_particle : 0.0});
     s.materials.set_pair_material(soil, steel, {c.restitution, on ? c.friction_wall : 0.0});
@@ -278,7 +301,15 @@ Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop, co
     }
   };
   const double rings_volume = pi * Rb * Rb * 2.0 * h;
-  fill((1.0 - c.fill_porosity) * rings_volume, 0.0);
+  if (given) {
+    for (std::size_t k = 0; k < given->x.size(); ++k) {
+      const double r = given->radius[k];
+      s.particles.add(given->x[k], r, c.soil.density, soil, Vec3::Zero(), Vec3::Zero(), c.contact_radius_factor * r);
+      volume += 4.0 / 3.0 * pi * r * r * r;
+    }
+  } else {
+    fill((1.0 - c.fill_porosity) * rings_volume, 0.0);
+  }
 
   s.settings.dt = c.dt;
   s.settings.gravity = Vec3(0, 0, -9.81);
@@ -358,6 +389,16 @@ Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop, co
   if (c.bonds_enabled && c.bond_stage == "after_settling") rep.bonds_formed = form_bonds(s.bonds, s.particles, c.bond);
   if (snapshots) snapshot(s, s.time);  // the finished sample, with its bonds
   return out;
+}
+}  // namespace
+
+Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop, const SnapshotFn& snapshot,
+                      double snapshot_interval) {
+  return prepare(c, nullptr, stop, snapshot, snapshot_interval);
+}
+
+Sample prepare_sample_from(const ShearBoxConfig& c, const Packing& packing, const std::atomic<bool>* stop) {
+  return prepare(c, &packing, stop, {}, 0.0);
 }
 
 ShearTestState start_shear_test(const Sample& sample, const ShearBoxConfig& c, double load) {

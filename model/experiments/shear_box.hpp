@@ -138,6 +138,18 @@ using SnapshotFn = std::function<void(const System&, double)>;
 Sample prepare_sample(const ShearBoxConfig& c, const std::atomic<bool>* stop = nullptr, const SnapshotFn& snapshot = {},
                       double snapshot_interval = 0.0);
 
+// A packing brought from elsewhere (another code, an exported sample): sphere centres and radii.
+struct Packing {
+  std::vector<Vec3> x;
+  std::vector<double> radius;
+};
+// The same preparation from a given packing instead of a fill: the spheres (with the configuration's
+// material and contact-radius factor) are placed in the rig as given, settled with the test's friction
+// to the same criterion (its contact law is this code's, not the one that made the packing), and
+// bonded. Throws std::invalid_argument naming the first sphere (from 0) that lies outside the rings
+// and sleeve (overlaps beyond protocol.max_overlap_fraction stop the settling, as in any run).
+Sample prepare_sample_from(const ShearBoxConfig& c, const Packing& packing, const std::atomic<bool>* stop = nullptr);
+
 struct ShearRecord {
   double time_s, shear_displacement_m, shear_force_N, fixed_part_force_N, normal_force_N, disk_height_m,
       dilation_m, kinetic_energy_J;

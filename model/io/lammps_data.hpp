@@ -9,11 +9,19 @@
 //   density, material, velocity and spin.
 #include <string>
 
+#include "experiments/shear_box.hpp"
+
 #include "integrate/system.hpp"
 
 namespace dem::io {
 
 std::string lammps_data(const System& s, const std::string& title);
 std::string particles_csv(const System& s);
+
+// Packings back in (`series --sample`): a file of either kind above, told by its extension (.data or
+// .csv); the spheres in the order of their ids. Every sphere's density must be `density` (the run's
+// material.density, within 1e-9 relative): a packing made of another material is refused. Throws
+// ConfigError naming the file, the line and the problem.
+Packing read_packing(const std::string& file, double density);
 
 }  // namespace dem::io

@@ -20,6 +20,7 @@
 #include "core/text.hpp"
 #include "io/parameters.hpp"
 #include "io/state_codec.hpp"
+#include "io/lammps_data.hpp"
 #include "io/toml_config.hpp"
 #include "io/vtk.hpp"
 #include "paper_reference.hpp"
@@ -285,6 +286,11 @@ struct Plan {
   bool resume = false;
 };
 
+bool is_packing_file(const std::string& f) {
+  const std::string ext = fs::path(f).extension().string();
+  return ext == ".data" || ext == ".csv";
+}
+
 Plan plan(const SeriesOptions& o) {
   Plan p;
   p.resume = !o.resume.empty();
@@ -314,7 +320,16 @@ Plan plan(const SeriesOptions& o) {
           throw io::ConfigError(std::string(err.what()) + "; remove it to recompute that test from its start");
         }
       }
-  if (!o.sample.empty()) {  // read and checked before any work
+  if (!o.sample.empty() && is_packing_file(o.sample)) {
+    // A packing from another code or an export: placed, settled with this code's law and bonded here,
+    // before any output is written (a sphere outside the rig is a refusal).
+    const Packing packing = io::read_packing(o.sample, p.cfg.box.soil.density);
+    try {
+      p.given = prepare_sample_from(p.cfg.box, packing);
+    } catch (const std::invalid_argument& e) {
+      throw io::ConfigError("--sample " + o.sample + ": " + e.what());
+    }
+  } else if (!o.sample.empty()) {  // read and checked before any work
     std::string made_with;
     p.given = io::load_sample(o.sample, &made_with);
     require_same(o.sample, made_with, p.cfg, {io::Stage::sample}, sample_keys);
@@ -421,8 +436,9 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
     const io::SeriesConfig one = packing(cfg, s);
     const fs::path saved = dir / "samples" / ("seed_" + std::to_string(one.box.seed) + ".sample");
     bool reused = true;
-    if (p.given) {
+    if (p.given) {  // kept in the run folder, so that --resume continues on it
       samples[s] = std::move(*p.given);
+      io::save_sample(saved.string(), samples[s], io::to_toml(one));
     } else if (resume && fs::exists(saved)) {
       std::string made_with;
       samples[s] = io::load_sample(saved.string(), &made_with);
