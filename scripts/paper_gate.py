@@ -9,7 +9,8 @@ and the cohesion within +-25 % of 3.82e4 Pa on the Ø60 mm area that the paper's
 (Table 3). Reported, not gated: the same against the laboratory (Table 2 and 3 measured), and the
 cohesion on the stated Ø64 mm area. With --expect-config, the run's config.toml must hold exactly
 the key = value lines of FILE (comments aside), so that a kept run cannot silently stand for a
-configuration that has since changed.
+configuration that has since changed; the [output] section is left out (its keys choose which files
+a run writes, such as VTK frames and figure axes, and change none of its numbers).
 """
 import argparse
 import csv
@@ -56,10 +57,11 @@ def main():
     failures = []
 
     if a.expect_config:
-        # The number of packings is checked from the samples below, so series.seeds may differ.
-        seeds_key = lambda t: t[0] == "[series]" and t[1] == "seeds"
-        got = {t for t in settings(os.path.join(a.run, "config.toml")) if not seeds_key(t)}
-        want = {t for t in settings(a.expect_config) if not seeds_key(t)}
+        # The number of packings is checked from the samples below, so series.seeds may differ; the
+        # [output] keys change no number of a run.
+        ignored = lambda t: (t[0] == "[series]" and t[1] == "seeds") or t[0] == "[output]"
+        got = {t for t in settings(os.path.join(a.run, "config.toml")) if not ignored(t)}
+        want = {t for t in settings(a.expect_config) if not ignored(t)}
         for s, k, v in sorted(want - got):
             failures.append(f"config: {s} {k} = {v} expected, the run has "
                             + (", ".join(f"{vv}" for ss, kk, vv in got if ss == s and kk == k) or "no such key"))
