@@ -1,6 +1,6 @@
 #pragma once
 // The registry of contact laws. `AllLaws` is the one list: the simulation's law variant, the
-// command-line names and the law-agnostic tests (TEMPLATE_LIST_TEST_CASE over AllLaws) all follow it.
+// command-line names and the law-agnostic tests (verification/tests/per_law.hpp) all follow it.
 #include <optional>
 #include <string>
 #include <string_view>

@@ -7,6 +7,7 @@
 #include "contact/registry.hpp"
 #include "experiments/impact.hpp"
 #include "integrate/system.hpp"
+#include "per_law.hpp"
 
 using namespace dem;
 
@@ -25,10 +26,9 @@ System grazing_pair(const AnyLaw& law, double skin) {
   s.settings.skin = skin;
   return s;
 }
-}  // namespace
 
-TEMPLATE_LIST_TEST_CASE("tangential history is carried across neighbour-list rebuilds", "[verification]", AllLaws) {
-  System often = grazing_pair(AnyLaw{TestType{}}, 1e-6), never = grazing_pair(AnyLaw{TestType{}}, 0.05);
+void history_survives_rebuilds(const AnyLaw& law, const std::string&) {
+  System often = grazing_pair(law, 1e-6), never = grazing_pair(law, 0.05);
   often.initialise();
   never.initialise();
   int rebuilds_in_contact = 0;
@@ -50,13 +50,13 @@ TEMPLATE_LIST_TEST_CASE("tangential history is carried across neighbour-list reb
   CHECK(often.particles.f[1] == never.particles.f[1]);
 }
 
-TEMPLATE_LIST_TEST_CASE("random valid impacts agree with the Hertz closed forms", "[verification]", AllLaws) {
+void random_impacts_are_hertzian(const AnyLaw&, const std::string& law_name) {
   std::mt19937_64 rng(20261212);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   auto logu = [&](double lo, double hi) { return lo * std::pow(hi / lo, u(rng)); };
   for (int draw = 0; draw < 20; ++draw) {
     ImpactSetup s;
-    s.law = std::string(TestType::name);
+    s.law = law_name;
     s.wall = draw % 2 == 0;
     s.restitution = 1.0;
     s.friction = 0.0;
@@ -84,3 +84,10 @@ TEMPLATE_LIST_TEST_CASE("random valid impacts agree with the Hertz closed forms"
     if (s.wall) CHECK(r.hertz_max_overlap_m == Approx(std::pow(15 * m1 * v * v / (16 * E1 * std::sqrt(s.body1.radius)), 0.4)));
   }
 }
+
+const auto history_cases =
+    dem::testing::enrol_per_law("tangential history is carried across neighbour-list rebuilds", "[verification]",
+                                history_survives_rebuilds);
+const auto impact_cases = dem::testing::enrol_per_law("random valid impacts agree with the Hertz closed forms",
+                                                      "[verification]", random_impacts_are_hertzian);
+}  // namespace
