@@ -49,6 +49,7 @@ add_rejection_tests(check check_rejects
     "unknown_key|protocol.shear_sped=1|unknown key 'protocol.shear_sped'"
     "wrong_type|protocol.dt=\"fast\"|protocol.dt"
     "dt_too_large|protocol.dt=1e-4|Rayleigh"
+    "test_dt_too_large|protocol.test_dt=1e-4|protocol.test_dt.*Rayleigh"
     "bad_stage|bonds.stage=before|after_settling"
     "negative_load|series.normal_loads=[-200]|series.normal_loads"
     "overlap_guard|protocol.max_overlap_fraction=3|protocol.max_overlap_fraction")
@@ -160,14 +161,14 @@ endforeach()
 add_test(NAME cli.vtk_output_read_by_vtk
   COMMAND ${vtk_python} ${CMAKE_CURRENT_SOURCE_DIR}/tests/vtk_reader_test.py $<TARGET_FILE:shearbox>
           ${PROJECT_SOURCE_DIR}/data/golden/small.toml ${CMAKE_CURRENT_BINARY_DIR}/vtk_reader)
-set_tests_properties(cli.vtk_output_read_by_vtk PROPERTIES LABELS "verification;fast" TIMEOUT 300)
+set_tests_properties(cli.vtk_output_read_by_vtk PROPERTIES LABELS "verification;fast" TIMEOUT 900)  # minutes under the sanitizers
 
 # A packing taken to LAMMPS: `shearbox export` read by Debian's `lmp` (read_data), dumped back and
 # compared atom by atom with the exported CSV (docs/user-guide.md, packings in and out).
 add_test(NAME cli.export_read_by_lammps
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/lammps_read_test.py $<TARGET_FILE:shearbox>
           ${PROJECT_SOURCE_DIR}/data/golden/small.toml ${CMAKE_CURRENT_BINARY_DIR}/lammps_read)
-set_tests_properties(cli.export_read_by_lammps PROPERTIES LABELS "verification;fast" TIMEOUT 300)
+set_tests_properties(cli.export_read_by_lammps PROPERTIES LABELS "verification;fast" TIMEOUT 900)
 
 # The Python module and its pytest suite (docs/python.md).
 option(SHEARBOX_PYTHON "Build the Python module (needs pybind11-dev and python3-dev)" ON)

@@ -11,6 +11,7 @@ add_executable(validation_tests
   test_diagnosis_twin.cpp
   test_preparation.cpp
   test_disk_face.cpp
+  test_test_step.cpp
 )
 target_link_libraries(validation_tests PRIVATE dem_io dem_generated Catch2::Catch2)
 target_compile_definitions(validation_tests PRIVATE SHEARBOX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -64,7 +64,9 @@ def main(shearbox, config, work):
     summaries = []
     for name in ("back.data", "p.csv"):
         out = work / ("from_" + name.replace(".", "_"))
+        # A settled bed needs little settling again: a short one keeps the test quick (also under the sanitizers).
         subprocess.run([shearbox, "series", "--config", config, "--set", "protocol.shear_distance=2e-4", "--quiet",
+                        "--set", "protocol.settle_time_max=0.06", "--set", "protocol.settle_damping=0",
                         "--sample", str(work / name), "--out", str(out)], check=True, stdout=subprocess.DEVNULL)
         summaries.append(json.loads((out / "summary.json").read_text()))
         if not (out / "samples" / "seed_7.sample").is_file():

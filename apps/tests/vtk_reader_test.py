@@ -37,10 +37,15 @@ def main(shearbox, config, work):
     work = pathlib.Path(work)
     shutil.rmtree(work, ignore_errors=True)
     work.mkdir(parents=True)
+    # Every phase first (its sample's settling is a series too), then the shear only, on the same sample.
+    every = work / "every_phase"
+    subprocess.run([shearbox, "series", "--config", config, "--set", "protocol.shear_distance=4e-4",
+                    "--set", "output.vtk_interval=0.02", "--set", 'output.vtk_phases="all"', "--quiet",
+                    "--out", str(every)], check=True, stdout=subprocess.DEVNULL)
     run = work / "run"
     subprocess.run([shearbox, "series", "--config", config, "--set", "protocol.shear_distance=4e-4",
-                    "--set", "output.vtk_interval=0.1", "--quiet", "--out", str(run)], check=True,
-                   stdout=subprocess.DEVNULL)
+                    "--set", "output.vtk_interval=0.1", "--sample", str(every / "samples" / "seed_7.sample"),
+                    "--quiet", "--out", str(run)], check=True, stdout=subprocess.DEVNULL)
     summary = json.loads((run / "summary.json").read_text())
     n = summary["samples"][0]["particles"]
     bonds_formed = summary["samples"][0]["bonds_formed"]
@@ -51,8 +56,8 @@ def main(shearbox, config, work):
     times = {}
     for kind in ("particles", "bonds", "walls"):
         sets = ET.parse(test / f"{kind}.pvd").getroot().find("Collection").findall("DataSet")
-        if len(sets) < 2:
-            fail(f"{kind}.pvd has {len(sets)} frame(s), expected several")
+        if len(sets) < 2 or any("/load_" in d.get("file") for d in sets):
+            fail(f"{kind}.pvd has {len(sets)} frame(s), expected several of the shear only")
         times[kind] = [float(d.get("timestep")) for d in sets]
         for d in sets:
             data = read(test / d.get("file"))
@@ -91,10 +96,6 @@ def main(shearbox, config, work):
         fail("the three .pvd series have different times")
     print(f"PASS: {len(times['particles'])} frames of {n} particles and {bonds_formed} bonds read by VTK")
 
-    every = work / "every_phase"
-    subprocess.run([shearbox, "series", "--config", config, "--set", "protocol.shear_distance=4e-4",
-                    "--set", "output.vtk_interval=0.02", "--set", 'output.vtk_phases="all"', "--quiet",
-                    "--out", str(every)], check=True, stdout=subprocess.DEVNULL)
     for folder, prefix, phases in ((every / "100", "", ("load", "step")), (every / "samples", "seed_7_", ("step",))):
         for kind in ("particles", "bonds", "walls"):
             sets = ET.parse(folder / f"{prefix}{kind}.pvd").getroot().find("Collection").findall("DataSet")

@@ -156,6 +156,8 @@ void validate(const ShearBoxConfig& c) {
   const double dtR = rayleigh_time(c.soil, c.radius_min);
   if (c.dt > 0.2 * dtR)
     throw std::invalid_argument(bad("protocol.dt", c.dt, "must be <= 0.2 x the Rayleigh time " + std::to_string(dtR) + " s"));
+  if (c.test_dt > 0.2 * dtR)
+    throw std::invalid_argument(bad("protocol.test_dt", c.test_dt, "must be <= 0.2 x the Rayleigh time " + std::to_string(dtR) + " s"));
   if (c.bond_stage != "after_settling" && c.bond_stage != "after_consolidation")
     throw std::invalid_argument("shear_box.bonds.stage = \"" + c.bond_stage +
                                 "\" is not allowed; allowed: after_settling, after_consolidation");
@@ -408,6 +410,7 @@ ShearTestState start_shear_test(const Sample& sample, const ShearBoxConfig& c, d
   st.system = sample.system;
   // The test's own guard (a saved sample carries the one it was made with).
   st.system.settings.max_overlap_fraction = c.max_overlap_fraction;
+  st.system.settings.dt = test_step(c);
   if (settling_material(c).young_modulus != c.soil.young_modulus) {  // settled at another G: shear at the material's
     st.system.materials.set_material(0, c.soil);
     st.system.materials.set_material(1, wall_material(c.soil));
@@ -441,6 +444,7 @@ ShearTestState start_shear_test(const Sample& sample, const ShearBoxConfig& c, d
 
 void continue_shear_test(ShearTestState& st, const ShearBoxConfig& c, const ShearHooks& hooks) {
   validate(c);
+  const double dt = test_step(c);
   System& s = st.system;
   ShearResult& res = st.result;
   const double load = st.normal_load_N;
@@ -466,18 +470,18 @@ void continue_shear_test(ShearTestState& st, const ShearBoxConfig& c, const Shea
   };
 
   // Load: ramp the force on the disk, then hold it.
-  const auto ramp = static_cast<std::uint64_t>(c.load_ramp_time / c.dt);
-  const auto hold = static_cast<std::uint64_t>(c.load_hold_time / c.dt);
+  const auto ramp = static_cast<std::uint64_t>(c.load_ramp_time / dt);
+  const auto hold = static_cast<std::uint64_t>(c.load_hold_time / dt);
   auto t0 = clock::now();
   if (st.phase == ShearTestState::Phase::load) {
     const std::uint64_t first_load = st.step;
     const auto load_snap_every =
         hooks.load_snapshot && hooks.snapshot_interval > 0.0
-            ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(hooks.snapshot_interval / c.dt)))
+            ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(hooks.snapshot_interval / dt)))
             : 0;
     for (std::uint64_t k = first_load; k < ramp + hold; ++k) {
       pause_point(k);
-      if (load_snap_every && k % load_snap_every == 0) hooks.load_snapshot(s, (double(k) - double(ramp + hold)) * c.dt);
+      if (load_snap_every && k % load_snap_every == 0) hooks.load_snapshot(s, (double(k) - double(ramp + hold)) * dt);
       disk.step(s, load * std::min(1.0, double(k + 1) / double(std::max<std::uint64_t>(ramp, 1))));
       if (k % 2000 == 0) {
         report("load", double(k) / double(ramp + hold), t0, k - first_load);
@@ -507,11 +511,11 @@ void continue_shear_test(ShearTestState& st, const ShearBoxConfig& c, const Shea
   }
   if (st.phase != ShearTestState::Phase::shear) return;
 
-  const auto steps = static_cast<std::uint64_t>(std::llround(c.shear_distance / c.shear_speed / c.dt));
-  const auto every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(c.record_interval / c.dt)));
+  const auto steps = static_cast<std::uint64_t>(std::llround(c.shear_distance / c.shear_speed / dt));
+  const auto every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(c.record_interval / dt)));
   const auto snap_every =
       hooks.snapshot && hooks.snapshot_interval > 0.0
-          ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(hooks.snapshot_interval / c.dt)))
+          ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(hooks.snapshot_interval / dt)))
           : 0;
   t0 = clock::now();
   const std::uint64_t first = st.step;

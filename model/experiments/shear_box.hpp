@@ -54,7 +54,8 @@ struct ShearBoxConfig {
   BondParams bond{1.2e7, 1.2e7, 7.738e4, 3.869e4, 1.2e-3, false};
   std::string bond_stage = "after_settling";  // or "after_consolidation"
   // Protocol
-  double dt = 1e-5;                 // [s]
+  double dt = 1e-5;                 // [s] of the preparation, and of the test unless test_dt is set
+  double test_dt = 0.0;             // [s] of the loading and the shear (0 = dt)
   double settle_speed = 1e-5;       // settled when the largest particle speed is below this [m/s]
   double settle_time_max = 1.5;     // cap of the gravity-only settling [s]
   double settle_damping = 20.0;     // rate [1/s] of the explicit damped phase after the cap (0 = none)
@@ -85,6 +86,8 @@ struct ShearBoxConfig {
 // contract, for configurations built in code (the calibration's probes, tests): signs and the
 // cross-key rules of the rig. A configuration read from a file is first checked against each key's
 // full range by the parameter table (io/parameters.hpp), which is the stricter, user-facing check.
+// The time step of the loading and the shear.
+inline double test_step(const ShearBoxConfig& c) { return c.test_dt > 0.0 ? c.test_dt : c.dt; }
 void validate(const ShearBoxConfig& c);
 
 // Wall indices of the rig inside the System.

@@ -176,6 +176,9 @@ std::vector<Parameter> make_table() {
   // [protocol]
   t.push_back(number("protocol", "dt", "s", open_closed(0, 1), S,
                      "time step (the paper's 1e-5 s; at most 0.2 x the Rayleigh time)", [](auto& c) -> auto& { return c.box.dt; }));
+  t.push_back(number("protocol", "test_dt", "s", closed(0, 1), T,
+                     "time step of the loading and the shear (0 = protocol.dt; at most 0.2 x the Rayleigh time)",
+                     [](auto& c) -> auto& { return c.box.test_dt; }));
   t.push_back(number("protocol", "settle_speed", "m/s", open_closed(0, 10), S,
                      "settled when the largest particle speed is below this", [](auto& c) -> auto& { return c.box.settle_speed; }));
   t.push_back(number("protocol", "settle_time_max", "s", open_closed(0, 1000), S, "cap of gravity-only settling",

@@ -180,7 +180,7 @@ json summary_json(const io::SeriesConfig& cfg, const std::vector<Sample>& sample
   summary["version"] = build::version;
   summary["commit"] = build::commit;
   summary["law"] = cfg.box.law;
-  summary["protocol"] = {{"dt_s", cfg.box.dt}, {"shear_speed_m_s", cfg.box.shear_speed},
+  summary["protocol"] = {{"dt_s", cfg.box.dt}, {"test_dt_s", test_step(cfg.box)}, {"shear_speed_m_s", cfg.box.shear_speed},
                          {"shear_distance_m", cfg.box.shear_distance}, {"record_interval_s", cfg.box.record_interval},
                          {"bond_stage", cfg.box.bond_stage}, {"disk_moves_with_ring", cfg.box.disk_moves_with_ring}};
   json warnings = json::array();
@@ -465,8 +465,9 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
   std::vector<ShearResult> results(nseed * nload);
   // Overall progress in steps (load and shear phases of every test), for the series' ETA: the steps
   // done by this run over the steps it has left, at the rate measured since this phase began.
-  const double load_steps = double(steps_of(cfg.box.load_ramp_time, cfg.box.dt) + steps_of(cfg.box.load_hold_time, cfg.box.dt));
-  const double shear_steps = std::round(cfg.box.shear_distance / cfg.box.shear_speed / cfg.box.dt);
+  const double test_dt = test_step(cfg.box);
+  const double load_steps = double(steps_of(cfg.box.load_ramp_time, test_dt) + steps_of(cfg.box.load_hold_time, test_dt));
+  const double shear_steps = std::round(cfg.box.shear_distance / cfg.box.shear_speed / test_dt);
   const double test_steps = load_steps + shear_steps;
   std::vector<double> steps_done(nseed * nload, 0.0);
   double steps_before = 0.0;  // done before this run (resumed tests)
@@ -526,23 +527,23 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
     };
     // VTK frames: numbered by shear step, so a resumed run continues the numbering.
     const auto snap_every = cfg.vtk_interval > 0.0
-                                ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(cfg.vtk_interval / c.dt)))
+                                ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(cfg.vtk_interval / test_step(c))))
                                 : 1;
     // Three time series that open together in ParaView: particles.pvd, bonds.pvd, walls.pvd; the load
     // frames (vtk/load_<m>, at negative times) before the shear frames (vtk/step_<m>). A resumed test
     // lists the frames written before its checkpoint and rewrites the ones after it.
     VtkSeries vtk{test_dir, "", {}};
     const bool load_frames = cfg.vtk_phases != "shear";
-    const auto load_total = steps_of(c.load_ramp_time, c.dt) + steps_of(c.load_hold_time, c.dt);
+    const auto load_total = steps_of(c.load_ramp_time, test_step(c)) + steps_of(c.load_hold_time, test_step(c));
     std::size_t load_count = 0, shear_count = 0;
     if (load_frames && cfg.vtk_interval > 0.0) {
       const std::uint64_t load_done = st.phase == ShearTestState::Phase::load ? st.step : load_total;
       for (std::uint64_t m = 0; m * snap_every < load_done; ++m, ++load_count)
-        vtk.frames.emplace_back((double(m * snap_every) - double(load_total)) * c.dt, "vtk/load_" + std::to_string(m));
+        vtk.frames.emplace_back((double(m * snap_every) - double(load_total)) * test_step(c), "vtk/load_" + std::to_string(m));
     }
     if (st.phase == ShearTestState::Phase::shear)
       for (std::uint64_t m = 0; m * snap_every < st.step; ++m, ++shear_count)
-        vtk.frames.emplace_back(double(m * snap_every) * c.dt, "vtk/step_" + std::to_string(m));
+        vtk.frames.emplace_back(double(m * snap_every) * test_step(c), "vtk/step_" + std::to_string(m));
     hooks.snapshot = [&](const System& sys, double t) { vtk.add(sys, t, "vtk/step_" + std::to_string(shear_count++)); };
     if (load_frames)
       hooks.load_snapshot = [&](const System& sys, double t) { vtk.add(sys, t, "vtk/load_" + std::to_string(load_count++)); };
