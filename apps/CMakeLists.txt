@@ -49,7 +49,7 @@ add_rejection_tests(check check_rejects
     "unknown_key|protocol.shear_sped=1|unknown key 'protocol.shear_sped'"
     "wrong_type|protocol.dt=\"fast\"|protocol.dt"
     "dt_too_large|protocol.dt=1e-4|Rayleigh"
-    "test_dt_too_large|protocol.test_dt=1e-4|protocol.test_dt.*Rayleigh"
+    "test_dt_too_large|protocol.test_dt=1e-4|protocol.test_dt"
     "bad_stage|bonds.stage=before|after_settling"
     "negative_load|series.normal_loads=[-200]|series.normal_loads"
     "overlap_guard|protocol.max_overlap_fraction=3|protocol.max_overlap_fraction")

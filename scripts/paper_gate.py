@@ -26,6 +26,9 @@ ANGLE_TOLERANCE_DEG = 3.0   # absolute, on phi of Table 3
 COHESION_TOLERANCE = 0.25   # relative, on c of Table 3 (Ø60 mm area)
 AREA_60 = math.pi * 0.030 ** 2
 AREA_64 = math.pi * 0.032 ** 2
+# Keys added after a kept run was made, with the value that keeps the earlier behaviour: a run without
+# the key ran as with this value (protocol.test_dt = 0: the test on protocol.dt, as before the key).
+ADDED_SINCE = [("[protocol]", "test_dt", "0.0")]
 
 
 def settings(path):
@@ -61,6 +64,10 @@ def main():
         # [output] keys change no number of a run.
         ignored = lambda t: (t[0] == "[series]" and t[1] == "seeds") or t[0] == "[output]"
         got = {t for t in settings(os.path.join(a.run, "config.toml")) if not ignored(t)}
+        # Keys added since a run was made, at the value that is the behaviour before them.
+        for s, k, v in ADDED_SINCE:
+            if not any(ss == s and kk == k for ss, kk, _ in got):
+                got.add((s, k, v))
         want = {t for t in settings(a.expect_config) if not ignored(t)}
         for s, k, v in sorted(want - got):
             failures.append(f"config: {s} {k} = {v} expected, the run has "

@@ -51,7 +51,8 @@ TEST_CASE("configuration table: a changed value of any key round-trips through t
   for (const auto& p : dem::io::parameters()) {
     INFO(p.name());
     dem::io::SeriesConfig c;
-    const auto v = other_value(p, p.get(c));
+    // A cross-key rule: the test's step within 0.2 x the Rayleigh time (1e-3 of its range is beyond it).
+    const auto v = p.name() == "protocol.test_dt" ? dem::io::Value(2e-5) : other_value(p, p.get(c));
     REQUIRE(p.refuse(v).empty());
     p.set(c, v);
     // A cross-key rule of the rig: a disk held in x must be a plate (the default disk is of spheres).
