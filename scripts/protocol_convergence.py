@@ -5,7 +5,9 @@ Runs one packing of a configuration at one load with the test's time step (proto
 shear speed varied one at a time and together (the record interval scaled with the speed, so that
 every run records at the same displacements), on the same settled sample, and prints a Markdown row
 per protocol: peak, initial gradient (least-squares slope of the shear force over the first 0.5 mm),
-dilation at the end, and their change against the first (reference) protocol, with the wall time.
+dilation at the end, and their change against the first (reference) protocol; the steps per test
+against the reference's (the cost, exactly) and the wall time (run one after another: on a shared
+machine it is not a side-by-side comparison).
 
   PYTHONPATH=build/python /usr/bin/python3 scripts/protocol_convergence.py [--config F] [--load N]
       [--seed S] [--protocols "DT:SPEEDUP,..."]
@@ -56,12 +58,12 @@ def main():
         rows.append((dt, factor, t["peak_N"], gradient(x, f), dz[-1], wall))
     ref = rows[0]
     print(f"\nload {a.load:g} N, packing {seed}\n")
-    print("| test_dt [s] | shear speed [mm/s] | peak [N] | Δ peak | gradient [N/mm] | Δ gradient | dilation [mm] | Δ dilation | wall [s] | speed-up |")
+    print("| test_dt [s] | shear speed [mm/s] | peak [N] | Δ peak | gradient [N/mm] | Δ gradient | dilation [mm] | Δ dilation | shear steps (of the reference's) | wall [s] |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for dt, factor, peak, grad, dil, wall in rows:
         print(f"| {dt:g} | {speed * factor * 1e3:.3g} | {peak:.1f} | {100 * (peak / ref[2] - 1):+.1f} % | {grad * 1e-3:.1f} | "
-              f"{100 * (grad / ref[3] - 1):+.1f} % | {dil * 1e3:.3f} | {100 * (dil / ref[4] - 1):+.1f} % | {wall:.0f} | "
-              f"{ref[5] / wall:.1f}× |")
+              f"{100 * (grad / ref[3] - 1):+.1f} % | {dil * 1e3:.3f} | {100 * (dil / ref[4] - 1):+.1f} % | "
+              f"1/{dt * factor / (ref[0] * ref[1]):.1f} | {wall:.0f} |")
 
 
 if __name__ == "__main__":
