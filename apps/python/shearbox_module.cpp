@@ -269,10 +269,12 @@ PYBIND11_MODULE(_shearbox, m) {
 
   py::class_<SeriesConfig>(m, "Config", "A resolved shear-box configuration (the keys of docs/configuration.md)")
       .def("toml", [](const SeriesConfig& c) { return dem::io::to_toml(c); }, "The resolved configuration as TOML")
+      // Read only: a changed value goes through load_config(set=...), which checks it (seed and the loads
+      // are checked where they are used).
       .def_readwrite("normal_loads", &SeriesConfig::normal_loads, "[N]")
-      .def_readwrite("seeds", &SeriesConfig::seeds)
-      .def_readwrite("threads", &SeriesConfig::threads)
-      .def_readwrite("peak_window", &SeriesConfig::peak_window)
+      .def_readonly("seeds", &SeriesConfig::seeds)
+      .def_readonly("threads", &SeriesConfig::threads)
+      .def_readonly("peak_window", &SeriesConfig::peak_window)
       .def_property(
           "seed", [](const SeriesConfig& c) { return c.box.seed; }, [](SeriesConfig& c, unsigned s) { c.box.seed = s; })
       .def_property_readonly("shear_area_m2", &dem::io::shear_area)
