@@ -7,7 +7,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -105,6 +107,17 @@ py::dict report_dict(const dem::SampleReport& r) {
   return d;
 }
 
+// The sample-shaping keys that runner::TestRunner's cache of settled packings tells apart: it keys them
+// by seed, settling stiffness, contact radius, friction and rolling resistance, and forms the bonds per
+// test. One Runner serves configurations that agree on every other sample key.
+bool told_apart(const std::string& key) {
+  static const std::vector<std::string> keys{"particles.seed", "material.shear_modulus", "material.poisson_ratio",
+                                             "protocol.settle_shear_modulus", "bonds.contact_radius_factor",
+                                             "contact.friction_particle", "contact.friction_wall",
+                                             "extensions.rolling_resistance"};
+  return key.rfind("bonds.", 0) == 0 || std::find(keys.begin(), keys.end(), key) != keys.end();
+}
+
 // A batch runner that keeps every settled sample across calls (runner::TestRunner): a calibration loop
 // that changes only bond or test keys settles each packing once.
 class Runner {
@@ -113,6 +126,19 @@ class Runner {
   py::list shear(const SeriesConfig& cfg, const std::vector<double>& loads, const std::vector<unsigned>& seeds) {
     if (seeds.empty()) throw py::value_error("seeds: at least one packing is needed");
     dem::io::check_loads(cfg, loads, "loads");
+    // A configuration whose packings the cache would confuse with the first call's is refused.
+    if (!first_) {
+      first_ = cfg;
+    } else {
+      std::vector<std::string> differ;
+      for (const auto& line : dem::io::differing_keys(*first_, cfg, {dem::io::Stage::sample})) {
+        const std::string key = line.substr(0, line.find(' '));
+        if (!told_apart(key)) differ.push_back(line);
+      }
+      if (!differ.empty())
+        throw py::value_error("this Runner settled its packings for another configuration (" + differ.front() +
+                              "); a new Runner settles them for this one");
+    }
     std::vector<dem::ShearBoxConfig> packings;
     for (unsigned s : seeds) {
       packings.push_back(cfg.box);
@@ -143,6 +169,7 @@ class Runner {
 
  private:
   dem::runner::TestRunner runner_;
+  std::optional<SeriesConfig> first_;
 };
 
 // One test: prepared (or given) sample, loaded and sheared, on config.threads OpenMP threads.

@@ -80,6 +80,13 @@ def test_runner_batches_are_deterministic_and_ordered():
     assert again["peak_N"] == pytest.approx(one["peak_N"], rel=1e-12)  # no load train in the base
     with pytest.raises(shearbox.ConfigError, match="loads"):
         runner.shear(cfg, [50.0, 50.0], seeds=[7])
+    # Kills: a runner that hands out a packing settled for another rig or step (its cache keys packings
+    # by seed, stiffness, contact radius and friction only).
+    other = shearbox.load_config(REDUCED, set=dict(SHORT, **{"particles.radius_max": 0.0024}))
+    with pytest.raises(ValueError, match="particles.radius_max = 0.0025 \\(here 0.0024\\)"):
+        runner.shear(other, [50.0], seeds=[7])
+    bonds = shearbox.load_config(REDUCED, set=dict(SHORT, **{"bonds.normal_strength": 4e5}))
+    assert len(runner.shear(bonds, [50.0], seeds=[7])) == 1  # bonds are formed per test: allowed
 
 
 def test_verify_is_the_catalogue_of_the_command_line():
