@@ -62,29 +62,26 @@ SeriesConfig with_seed(SeriesConfig c, const py::object& seed) {
   return c;
 }
 
+// The records as numpy arrays, one per column, named as in timeseries.csv.
 py::dict records_dict(const dem::ShearResult& r) {
-  std::vector<double> t, x, fx, fn, dz, bonds, disk, ke, overlap;
-  for (const auto& q : r.records) {
-    t.push_back(q.time_s);
-    x.push_back(q.shear_displacement_m);
-    fx.push_back(q.shear_force_N);
-    fn.push_back(q.normal_force_N);
-    dz.push_back(q.dilation_m);
-    bonds.push_back(double(q.intact_bonds));
-    disk.push_back(q.disk_height_m);
-    ke.push_back(q.kinetic_energy_J);
-    overlap.push_back(q.max_overlap_ratio);
-  }
+  using Field = double (*)(const dem::ShearRecord&);
+  static const std::pair<const char*, Field> columns[] = {
+      {"time_s", [](const dem::ShearRecord& q) { return q.time_s; }},
+      {"shear_displacement_m", [](const dem::ShearRecord& q) { return q.shear_displacement_m; }},
+      {"shear_force_N", [](const dem::ShearRecord& q) { return q.shear_force_N; }},
+      {"normal_force_N", [](const dem::ShearRecord& q) { return q.normal_force_N; }},
+      {"dilation_m", [](const dem::ShearRecord& q) { return q.dilation_m; }},
+      {"intact_bonds", [](const dem::ShearRecord& q) { return double(q.intact_bonds); }},
+      {"disk_height_m", [](const dem::ShearRecord& q) { return q.disk_height_m; }},
+      {"kinetic_energy_J", [](const dem::ShearRecord& q) { return q.kinetic_energy_J; }},
+      {"max_overlap_ratio", [](const dem::ShearRecord& q) { return q.max_overlap_ratio; }}};
   py::dict d;
-  d["time_s"] = array_of(t);
-  d["shear_displacement_m"] = array_of(x);
-  d["shear_force_N"] = array_of(fx);
-  d["normal_force_N"] = array_of(fn);
-  d["dilation_m"] = array_of(dz);
-  d["intact_bonds"] = array_of(bonds);
-  d["disk_height_m"] = array_of(disk);
-  d["kinetic_energy_J"] = array_of(ke);
-  d["max_overlap_ratio"] = array_of(overlap);
+  for (const auto& [name, field] : columns) {
+    std::vector<double> v;
+    v.reserve(r.records.size());
+    for (const auto& q : r.records) v.push_back(field(q));
+    d[name] = array_of(v);
+  }
   return d;
 }
 
