@@ -28,6 +28,11 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Catch2 2 REQUIRED)
 find_package(ZLIB REQUIRED)  # CRC-32 of checkpoints and saved samples
+# Ensembles of shear tests over MPI (docs/cluster.md); without an MPI library everything works as before.
+option(SHEARBOX_MPI "Run shear tests over MPI when launched by mpirun (needs libopenmpi-dev)" ON)
+if(SHEARBOX_MPI AND NOT SHEARBOX_FUZZ)
+  find_package(MPI COMPONENTS CXX)
+endif()
 
 enable_testing()
 

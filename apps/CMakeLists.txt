@@ -3,6 +3,9 @@ add_executable(shearbox shearbox.cpp commands/verify.cpp commands/impact.cpp com
 target_include_directories(shearbox PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shearbox PRIVATE dem_verification dem_runs dem_generated CLI11::CLI11)
 add_dependencies(shearbox dem_version_header)
+if(TARGET dem_cluster)
+  target_link_libraries(shearbox PRIVATE dem_cluster)
+endif()
 set_target_properties(shearbox PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # Command-line contract checks (label verification).

@@ -1,13 +1,18 @@
 // shearbox: the command-line tool over the model library. Thin: parsing and printing only.
 // Plain `shearbox` runs the paper's direct shear series into a new folder under runs/.
 #include <csignal>
+#include <cstdio>
 #include <exception>
 #include <iostream>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
 #include "commands/commands.hpp"
 #include "version.hpp"
+#ifdef SHEARBOX_HAVE_MPI
+#include "cluster/mpi_backend.hpp"
+#endif
 
 namespace shearbox {
 namespace {
@@ -22,7 +27,8 @@ const std::atomic<bool>* stop_on_signals() {
 }
 }  // namespace shearbox
 
-int main(int argc, char** argv) {
+namespace {
+int run_command(int argc, char** argv) {
   CLI::App app{"shearbox: bonded-sphere DEM of the soil direct shear test (Kotrocz & Kerenyi 2016)"};
   app.require_subcommand(0, 1);
   app.set_version_flag("--version", std::string("shearbox ") + dem::build::version + " (commit " + dem::build::commit + ")");
@@ -52,4 +58,30 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+#ifdef SHEARBOX_HAVE_MPI
+  // Under mpirun (docs/cluster.md): rank 0 runs the command, the other ranks run its shear tests.
+  dem::cluster::Session mpi(argc, argv);
+  if (mpi.rank() > 0) return mpi.serve(shearbox::stop_on_signals());
+  std::optional<dem::cluster::MpiBackend> ranks;
+  if (mpi.size() > 1) {
+    ranks.emplace(mpi.size());
+    dem::runner::set_default_backend(&*ranks);
+  }
+  const int code = run_command(argc, argv);
+  if (ranks && ranks->traffic().jobs > 0) {
+    const auto t = ranks->traffic();
+    std::printf("shearbox: MPI, %d ranks: %llu jobs on ranks 1-%d, %llu messages, %.3g MB (%.3g MB and %.1f messages a "
+                "job), %.1f s of jobs seen from rank 0\n",
+                mpi.size(), static_cast<unsigned long long>(t.jobs), mpi.size() - 1,
+                static_cast<unsigned long long>(t.messages), double(t.bytes) / 1e6, double(t.bytes) / 1e6 / double(t.jobs),
+                double(t.messages) / double(t.jobs), t.wait_s);
+  }
+  return code;
+#else
+  return run_command(argc, argv);
+#endif
 }

@@ -6,6 +6,7 @@
 #                  calibration, diagnosis (GSL)
 #   dem_io         files and formats: the parameter table, TOML, CSV, JSON, VTK, checkpoints, the journal
 #   dem_runs       run folders: locks and staging, the series with its checkpoints, outputs and figures
+#   dem_cluster    (with MPI) the tests of any workflow run by the other ranks of an MPI job
 # No file format and no command line below dem_io; no command line anywhere in model/.
 add_library(dem_core
   materials/materials.cpp
@@ -61,4 +62,10 @@ if(NOT SHEARBOX_FUZZ)  # the fuzz build has the input readers only
   )
   target_link_libraries(dem_runs PUBLIC dem_io PRIVATE dem_generated)
   add_dependencies(dem_runs dem_version_header)
+endif()
+
+if(MPI_CXX_FOUND AND NOT SHEARBOX_FUZZ)
+  add_library(dem_cluster cluster/mpi_backend.cpp)
+  target_link_libraries(dem_cluster PUBLIC dem_io MPI::MPI_CXX)
+  target_compile_definitions(dem_cluster PUBLIC SHEARBOX_HAVE_MPI)
 endif()

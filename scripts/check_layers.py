@@ -3,7 +3,7 @@
 
 Layers, bottom up: core physics (model/core ... model/integrate) < rig (model/experiments) <
 workflows (model/runner, numerics, analysis, calibration, diagnosis) and the verification catalogue <
-io (model/io) < run folders (model/runs) < the tests and benchmarks < the command line (apps/). A header is named by its path under model/ (or,
+io (model/io) < run folders (model/runs) and MPI (model/cluster) < the tests and benchmarks < the command line (apps/). A header is named by its path under model/ (or,
 inside apps/, under apps/). Usage: check_layers.py REPO_ROOT
 """
 import pathlib
@@ -17,6 +17,7 @@ LAYERS = {
     "catalogue": 2,
     "io": 3,
     "runs": 4,
+    "cluster": 4,
     "tests": 5,
     "apps": 6,
 }

@@ -12,6 +12,7 @@ add_executable(validation_tests
   test_preparation.cpp
   test_disk_face.cpp
   test_test_step.cpp
+  test_backend_codec.cpp
 )
 target_link_libraries(validation_tests PRIVATE dem_io dem_generated Catch2::Catch2)
 target_compile_definitions(validation_tests PRIVATE SHEARBOX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
@@ -49,6 +50,16 @@ add_test(NAME "calibrate: killed and resumed gives the same calibration"
                  ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/kill_and_resume_calibrate)
 set_tests_properties("calibrate: killed and resumed gives the same calibration" PROPERTIES
                      LABELS "validation;reliability;medium" TIMEOUT 900)
+
+# The MPI backend (docs/cluster.md): mpirun -n 3 gives the local run's bytes, for a series and a
+# calibration, also after a worker rank is killed or the whole job is stopped and resumed.
+if(TARGET dem_cluster AND MPIEXEC_EXECUTABLE)
+  add_test(NAME "mpi: mpirun -n 3 gives the local run's bytes, also killed and resumed"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi_matches_local.sh $<TARGET_FILE:shearbox>
+                   ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/mpi_matches_local)
+  set_tests_properties("mpi: mpirun -n 3 gives the local run's bytes, also killed and resumed" PROPERTIES
+                       LABELS "validation;mpi;medium" TIMEOUT 900)
+endif()
 
 # Reliability, output folders: locks, refusal of non-empty folders, --overwrite through a staging
 # folder (old results whole after a failed run), --sample settings, corrupt checkpoints.

@@ -318,10 +318,63 @@ struct StateCodec {
   }
 };
 
+// The configuration of a shear box, field by field and bit for bit (a text round trip would not keep
+// E, which the TOML gives through G). A field added to ShearBoxConfig changes its size: add it here.
+static_assert(sizeof(ShearBoxConfig) == 544 && sizeof(Material) == 56 && sizeof(BondParams) == 48 &&
+                  sizeof(ShearBoxConfig::Extensions) == 32,
+              "ShearBoxConfig changed: encode and decode the new field in encode_config and decode_config");
 namespace {
-// File layout: magic (16 bytes) | version (u32) | payload size (u64) | payload CRC-32 (u32) |
+template <class F>
+void each_number(ShearBoxConfig& c, F&& f) {  // every double of the configuration, in one fixed order
+  for (double* v : {&c.box_radius, &c.ring_height, &c.rim_width, &c.disk_clearance, &c.disk_sphere_radius,
+                    &c.sleeve_height, &c.radius_min, &c.radius_max, &c.contact_radius_factor, &c.fill_porosity,
+                    &c.fill_height, &c.soil.young_modulus, &c.soil.poisson_ratio, &c.soil.density, &c.restitution,
+                    &c.friction_particle, &c.friction_wall, &c.bond.normal_stiffness, &c.bond.shear_stiffness,
+                    &c.bond.normal_strength, &c.bond.shear_strength, &c.bond.radius, &c.dt, &c.test_dt,
+                    &c.settle_speed, &c.settle_time_max, &c.settle_damping, &c.settle_damping_time_max,
+                    &c.settle_shear_modulus, &c.max_overlap_fraction, &c.disk_mass, &c.load_ramp_time,
+                    &c.load_hold_time, &c.shear_speed, &c.shear_distance, &c.record_interval,
+                    &c.extensions.machine_compliance, &c.extensions.seating_offset,
+                    &c.extensions.rolling_resistance, &c.extensions.box_friction})
+    f(*v);
+}
+}  // namespace
+
+std::string encode_config(const ShearBoxConfig& config) {
+  ShearBoxConfig c = config;
+  Writer w;
+  for (const std::string* t : {&c.disk_face, &c.size_distribution, &c.preparation, &c.soil.name, &c.law, &c.bond_stage})
+    w.str(*t);
+  w.pod(c.seed);
+  w.pod(c.tensile);
+  w.pod(c.bonds_enabled);
+  w.pod(c.bond.radius_is_factor);
+  w.pod(c.disk_moves_with_ring);
+  each_number(c, [&](double& v) { w.pod(v); });
+  return w.o.str();
+}
+
+ShearBoxConfig decode_config(std::string bytes, const std::string& origin) {
+  Reader r;
+  r.data = std::move(bytes);
+  r.path = origin;
+  ShearBoxConfig c;
+  for (std::string* t : {&c.disk_face, &c.size_distribution, &c.preparation, &c.soil.name, &c.law, &c.bond_stage})
+    *t = r.str();
+  c.seed = r.pod<unsigned>();
+  c.tensile = r.pod<TensileDamping>();
+  c.bonds_enabled = r.pod<bool>();
+  c.bond.radius_is_factor = r.pod<bool>();
+  c.disk_moves_with_ring = r.pod<bool>();
+  each_number(c, [&](double& v) { v = r.pod<double>(); });
+  if (r.at != r.data.size()) throw std::runtime_error(origin + ": trailing bytes after the configuration");
+  return c;
+}
+
+namespace {
+// Layout of a framed state: magic (16 bytes) | version (u32) | payload size (u64) | payload CRC-32 (u32) |
 // configuration CRC-32 (u32) | payload (the configuration text first, then the state).
-void save_framed(const std::string& path, const char* file_magic, const std::string& config_text, const Writer& body) {
+std::string framed(const char* file_magic, const std::string& config_text, const Writer& body) {
   const std::string payload = body.o.str();
   Writer w;
   w.o.write(file_magic, sizeof magic);
@@ -330,25 +383,32 @@ void save_framed(const std::string& path, const char* file_magic, const std::str
   w.pod(crc32_of(payload.data(), payload.size()));
   w.pod(crc32_of(config_text.data(), config_text.size()));
   w.o.write(payload.data(), static_cast<std::streamsize>(payload.size()));
-  write_atomic(path, w.o.str());
+  return w.o.str();
 }
 }  // namespace
 
-void save_sample(const std::string& path, const Sample& sample, const std::string& config_text) {
+std::string encode_sample(const Sample& sample, const std::string& config_text) {
   Writer w;
   w.str(config_text);
   write_report(w, sample.report);
   StateCodec::write(w, sample.system);
-  save_framed(path, magic, config_text, w);
+  return framed(magic, config_text, w);
+}
+void save_sample(const std::string& path, const Sample& sample, const std::string& config_text) {
+  write_atomic(path, encode_sample(sample, config_text));
 }
 
 namespace {
-Reader open_state(const std::string& path, const char* expected_magic, const char* what) {
+std::string read_file(const std::string& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read the " + std::string(what) + " file " + path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+// path: where the bytes came from (a file, or a message), for the messages.
+Reader open_state(std::string bytes, const std::string& path, const char* expected_magic, const char* what) {
   Reader r;
   r.path = path;
-  r.data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  r.data = std::move(bytes);
   r.need(sizeof magic);
   if (std::memcmp(r.data.data(), expected_magic, sizeof magic) != 0)
     throw std::runtime_error(path + " is not a shearbox " + what + " file");
@@ -375,7 +435,11 @@ Reader open_state(const std::string& path, const char* expected_magic, const cha
 }  // namespace
 
 Sample load_sample(const std::string& path, std::string* config_text) {
-  Reader r = open_state(path, magic, "sample");
+  return decode_sample(read_file(path, "sample"), path, config_text);
+}
+Sample decode_sample(std::string bytes, const std::string& origin, std::string* config_text) {
+  const std::string& path = origin;
+  Reader r = open_state(std::move(bytes), origin, magic, "sample");
   Sample s;
   const std::string cfg = r.str();
   if (config_text) *config_text = cfg;
@@ -386,6 +450,9 @@ Sample load_sample(const std::string& path, std::string* config_text) {
 }
 
 void save_shear_state(const std::string& path, const ShearTestState& st, const std::string& config_text) {
+  write_atomic(path, encode_shear_state(st, config_text));
+}
+std::string encode_shear_state(const ShearTestState& st, const std::string& config_text) {
   Writer w;
   w.str(config_text);
   for (double v : {st.normal_load_N, st.disk_vz, st.x0, st.z0, st.t_start, st.normal_sum}) w.pod(v);
@@ -399,11 +466,15 @@ void save_shear_state(const std::string& path, const ShearTestState& st, const s
   w.vec(res.records);
   write_breaks(w, res.breaks);
   StateCodec::write(w, st.system);
-  save_framed(path, test_magic, config_text, w);
+  return framed(test_magic, config_text, w);
 }
 
 ShearTestState load_shear_state(const std::string& path, std::string* config_text) {
-  Reader r = open_state(path, test_magic, "shear-test checkpoint");
+  return decode_shear_state(read_file(path, "shear-test checkpoint"), path, config_text);
+}
+ShearTestState decode_shear_state(std::string bytes, const std::string& origin, std::string* config_text) {
+  const std::string& path = origin;
+  Reader r = open_state(std::move(bytes), origin, test_magic, "shear-test checkpoint");
   ShearTestState st;
   const std::string cfg = r.str();
   if (config_text) *config_text = cfg;

@@ -11,6 +11,13 @@
 namespace dem::runner {
 
 namespace {
+LocalBackend local_backend;
+Backend* chosen_backend = &local_backend;
+}  // namespace
+Backend& default_backend() { return *chosen_backend; }
+void set_default_backend(Backend* backend) { chosen_backend = backend ? backend : &local_backend; }
+
+namespace {
 // Runs the jobs on the project's thread pool; rethrows the first error (no job starts after it).
 void pool(int threads, std::size_t n, const std::function<void(std::size_t)>& job) {
   for (const auto& e : run_jobs(threads, n, job, true))
@@ -36,7 +43,7 @@ const Sample& TestRunner::settled(const ShearBoxConfig& c) {
     if (k == key) return s;
   ShearBoxConfig u = c;
   u.bonds_enabled = false;
-  cache_.emplace_back(key, prepare_sample(u, stop_));
+  cache_.emplace_back(key, backend_->prepare(u, stop_, {}, 0.0));
   return cache_.back().second;
 }
 
@@ -56,16 +63,16 @@ void TestRunner::settle_missing(const std::vector<ShearBoxConfig>& packings, con
     if (needed[p] && !have) missing.push_back(p);
   }
   std::vector<Sample> fresh(missing.size());
-  pool(threads_, missing.size(), [&](std::size_t k) {
+  pool(side_by_side(), missing.size(), [&](std::size_t k) {
     ShearBoxConfig u = packings[missing[k]];
     u.bonds_enabled = false;
-    fresh[k] = prepare_sample(u, stop_);
+    fresh[k] = backend_->prepare(u, stop_, {}, 0.0);
   });
   for (std::size_t k = 0; k < missing.size(); ++k) cache_.emplace_back(settle_key(packings[missing[k]]), std::move(fresh[k]));
 }
 
 std::vector<std::exception_ptr> TestRunner::for_each(std::size_t n, const std::function<void(std::size_t)>& job) const {
-  return run_jobs(threads_, n, job);
+  return run_jobs(side_by_side(), n, job);
 }
 
 std::vector<std::vector<Curve>> TestRunner::shear(const std::vector<ShearBoxConfig>& packings,
@@ -90,13 +97,13 @@ std::vector<std::vector<Curve>> TestRunner::shear(const std::vector<ShearBoxConf
   std::atomic<std::size_t> done{0};
   const auto batch_start = std::chrono::steady_clock::now();
   try {
-    pool(threads_, todo.size(), [&](std::size_t job) {
+    pool(side_by_side(), todo.size(), [&](std::size_t job) {
       const auto [p, l] = todo[job];
       ShearTestState st = start_shear_test(samples[p], packings[p], loads[l]);
       ShearHooks hooks;
       hooks.stop = stop_;
       try {
-        continue_shear_test(st, packings[p], hooks);
+        backend_->run(st, packings[p], hooks, 0.0);
       } catch (const SimulationError& e) {  // say which test of the batch it was
         const auto& c = packings[p];
         throw SimulationError("shear test of packing " + std::to_string(c.seed) + " at " + short_number(loads[l]) +

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "experiments/shear_box.hpp"
+#include "runner/backend.hpp"
 
 namespace dem::runner {
 
@@ -32,7 +33,8 @@ class Simulator {
                                                 const std::vector<double>& loads) = 0;
 };
 
-// Runs the tests of one call on `threads` threads (one OpenMP thread each); keeps the settled,
+// Runs the tests of one call on `threads` threads (one OpenMP thread each), or on the slots of the
+// default backend when it has its own (runner/backend.hpp: other processes); keeps the settled,
 // unbonded sample of every (seed, settling stiffness, contact radius, friction, rolling resistance) it
 // has prepared, so that probes that change only the bonds or the shear modulus of the test do not
 // settle again. Results do not depend on `threads`.
@@ -46,7 +48,8 @@ class TestRunner : public Simulator {
     std::function<void(const ShearBoxConfig&, double load, const Curve&)> keep;
   };
   // stop: when it becomes true, running tests throw Interrupted (nullptr: never).
-  explicit TestRunner(int threads, const std::atomic<bool>* stop = nullptr) : threads_(threads), stop_(stop) {}
+  explicit TestRunner(int threads, const std::atomic<bool>* stop = nullptr)
+      : threads_(threads), stop_(stop), backend_(&default_backend()) {}
   void set_store(Store s) { store_ = std::move(s); }
   // Called (one at a time) as each test of a batch finishes: tests done and run in this batch, the
   // batch's size, the seconds since it started, and the tests run before it. Empty: silent.
@@ -59,6 +62,10 @@ class TestRunner : public Simulator {
   // threw (empty where none did). For workflows that run their own kind of test (series: checkpoints).
   std::vector<std::exception_ptr> for_each(std::size_t n, const std::function<void(std::size_t)>& job) const;
   int threads() const { return threads_; }
+  // Jobs run side by side: the backend's slots, or the threads when it has none of its own.
+  int side_by_side() const { return backend_->slots() > 0 ? backend_->slots() : threads_; }
+  // Where preparations and tests run (series: its samples and checkpointed tests).
+  Backend& backend() const { return *backend_; }
   std::size_t tests_run() const { return tests_; }
   std::size_t tests_recalled() const { return recalled_; }
 
@@ -67,6 +74,7 @@ class TestRunner : public Simulator {
   void settle_missing(const std::vector<ShearBoxConfig>& packings, const std::vector<bool>& needed);
   int threads_;
   const std::atomic<bool>* stop_;
+  Backend* backend_;
   Store store_;
   Progress progress_;
   std::vector<std::pair<std::string, Sample>> cache_;

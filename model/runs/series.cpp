@@ -429,7 +429,7 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
   // resuming, or prepared and saved.
   fs::create_directories(dir / "samples");
   std::vector<Sample> samples(nseed);
-  side_by_side = std::max(1, std::min(threads, nseed));
+  side_by_side = std::max(1, std::min(runner.side_by_side(), nseed));
   collect(runner.for_each(static_cast<std::size_t>(nseed), [&](std::size_t k) {
     const int s = static_cast<int>(k);
     team = std::max(team.load(), omp_get_max_threads());
@@ -449,7 +449,7 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
       const SnapshotFn snapshot = [&](const System& sys, double t) {
         settling.add(sys, t, "vtk_seed_" + std::to_string(one.box.seed) + "/step_" + std::to_string(settling.frames.size()));
       };
-      samples[s] = prepare_sample(one.box, stop, frames ? snapshot : SnapshotFn{}, cfg.vtk_interval);
+      samples[s] = runner.backend().prepare(one.box, stop, frames ? snapshot : SnapshotFn{}, cfg.vtk_interval);
       io::save_sample(saved.string(), samples[s], io::to_toml(one));
       reused = false;
     }
@@ -472,7 +472,7 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
   std::vector<double> steps_done(nseed * nload, 0.0);
   double steps_before = 0.0;  // done before this run (resumed tests)
   const auto tests_start = clock::now();
-  side_by_side = std::max(side_by_side, std::max(1, std::min(threads, nseed * nload)));
+  side_by_side = std::max(side_by_side, std::max(1, std::min(runner.side_by_side(), nseed * nload)));
   collect(runner.for_each(static_cast<std::size_t>(nseed * nload), [&](std::size_t job_index) {
     const int job = static_cast<int>(job_index);
     team = std::max(team.load(), omp_get_max_threads());
@@ -560,7 +560,7 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
     hooks.stop = stop;
     try {
       if (st.phase != ShearTestState::Phase::done) {
-        continue_shear_test(st, c, hooks);
+        runner.backend().run(st, c, hooks, o.checkpoint_every);
         io::save_shear_state(ckpt.string(), st, config_text);
       }
     } catch (const SimulationError& e) {
