@@ -75,10 +75,11 @@ int main(int argc, char** argv) {
   if (ranks && ranks->traffic().jobs > 0) {
     const auto t = ranks->traffic();
     std::printf("shearbox: MPI, %d ranks: %llu jobs on ranks 1-%d, %llu messages, %.3g MB (%.3g MB and %.1f messages a "
-                "job), %.1f s of jobs seen from rank 0\n",
+                "job), %.1f s of jobs seen from rank 0, %.3g ms of rank 0's work a job\n",
                 mpi.size(), static_cast<unsigned long long>(t.jobs), mpi.size() - 1,
                 static_cast<unsigned long long>(t.messages), double(t.bytes) / 1e6, double(t.bytes) / 1e6 / double(t.jobs),
-                double(t.messages) / double(t.jobs), t.wait_s);
+                double(t.messages) / double(t.jobs), t.wait_s, 1e3 * t.handling_s / double(t.jobs));
+    std::fflush(stdout);
   }
   return code;
 #else

@@ -100,6 +100,15 @@ const char* interned(const std::string& name) {
 
 std::string encode_system(const System& s) { return io::encode_sample(Sample{s, {}}, ""); }
 
+// A job's failure: what it was, its message as thrown, and (a shear test stopped by a guard) its state.
+void send_failure(Failure kind, const std::string& what, const std::string& state = "") {
+  Packer k;
+  k.pod(kind);
+  k.str(what);
+  k.str(state);
+  send_bytes(0, error, k.b);
+}
+
 // The worker's side of one job: runs it and sends its messages; a failure becomes an error message.
 class Job {
  public:
@@ -111,8 +120,25 @@ class Job {
     const double interval = u.pod<double>();
     const bool frames = u.pod<bool>();
     const SnapshotFn frame = [&](const System& s, double t) { send_snapshot(0, t, s); };
-    // A preparation is short and is redone on resume: only a signal to this process stops it.
-    Sample sample = prepare_sample(c, signal_, frames ? frame : SnapshotFn{}, interval);
+    // A stop asked while it runs (by rank 0 or a signal) is watched beside it: the preparation is
+    // interrupted as on one machine (and redone on resume).
+    std::atomic<bool> done{false};
+    std::thread watch([&] {
+      while (!done && !stopped_) {
+        poll_stop();
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+    });
+    Sample sample;
+    try {
+      sample = prepare_sample(c, &stopped_, frames ? frame : SnapshotFn{}, interval);
+    } catch (...) {
+      done = true;
+      watch.join();
+      throw;
+    }
+    done = true;
+    watch.join();
     send_bytes(0, result, io::encode_sample(sample, ""));
   }
 
@@ -144,14 +170,19 @@ class Job {
     hooks.checkpoint_due = [&] {
       if (++calls % 256 != 0) return false;
       poll_stop();
-      if (stopped_) return true;
+      if (stopped_) return false;  // the next pause point sees the stop: one checkpoint, then Interrupted
       if (!(checkpoint_every > 0.0) || clock::now() < next) return false;
       next = clock::now() + every;
       return true;
     };
     if (wants & 8) hooks.checkpoint = [&](const ShearTestState& s) { send_bytes(0, checkpoint, io::encode_shear_state(s, "")); };
     hooks.stop = &stopped_;
-    continue_shear_test(st, c, hooks);
+    try {
+      continue_shear_test(st, c, hooks);
+    } catch (const SimulationError& e) {  // a guard stopped it: the records up to the stop go back too
+      send_failure(Failure::simulation, e.what(), io::encode_shear_state(st, ""));
+      return;
+    }
     send_bytes(0, result, io::encode_shear_state(st, ""));
   }
 
@@ -177,12 +208,6 @@ class Job {
   std::atomic<bool> stopped_{false};
 };
 
-void send_failure(Failure kind, const std::string& what) {
-  Packer k;
-  k.pod(kind);
-  k.str(what);
-  send_bytes(0, error, k.b);
-}
 }  // namespace
 
 Session::Session(int& argc, char**& argv) {
@@ -225,7 +250,9 @@ int Session::serve(const std::atomic<bool>* stop) {
     } catch (const std::invalid_argument& e) {
       send_failure(Failure::invalid_argument, e.what());
     } catch (const std::exception& e) {
-      send_failure(Failure::other, "rank " + std::to_string(rank_) + ": " + e.what());
+      send_failure(Failure::other, e.what());
+    } catch (...) {
+      send_failure(Failure::other, "rank " + std::to_string(rank_) + ": a job failed with an unknown error");
     }
   }
 }
@@ -260,6 +287,12 @@ void MpiBackend::release(int rank) {
   freed_.notify_one();
 }
 
+void MpiBackend::handled(std::chrono::steady_clock::time_point since) {
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+  const std::lock_guard<std::mutex> lock(mutex_);
+  traffic_.handling_s += s;
+}
+
 void MpiBackend::send(int rank, int tag, const std::string& bytes) {
   send_bytes(rank, tag, bytes);
   const std::lock_guard<std::mutex> lock(mutex_);
@@ -268,23 +301,34 @@ void MpiBackend::send(int rank, int tag, const std::string& bytes) {
 }
 
 namespace {
+std::string origin(int rank) { return "a message from rank " + std::to_string(rank); }
+
 // Rank 0's side of one job on `rank`: every message until the result, each handed to `on`; asks the
 // rank to stop its job once *stop is set; a failure there is thrown here as what it was.
 // If `on` fails (a checkpoint that cannot be written), the job is stopped and its end awaited, so that
 // the rank is free when it is given the next one, and the failure is thrown.
+// A shear test that a guard stopped fills *partial with its state (its records up to the stop).
 template <class On>
-std::string converse(int rank, const std::atomic<bool>* stop, Traffic& traffic, std::mutex& m, On&& on) {
+std::string converse(int rank, const std::atomic<bool>* stop, Traffic& traffic, std::mutex& m, On&& on,
+                     ShearTestState* partial = nullptr) {
   const auto t0 = std::chrono::steady_clock::now();
   bool asked = false;
   std::exception_ptr failed;
   for (;;) {
     int tag = 0;
-    std::string bytes = receive(rank, tag, [&] {
-      if (stop && stop->load() && !asked) {
-        MPI_Send(nullptr, 0, MPI_BYTE, rank, stop_job, MPI_COMM_WORLD);
-        asked = true;
-      }
-    });
+    std::string bytes;
+    try {
+      bytes = receive(rank, tag, [&] {
+        if (stop && stop->load() && !asked) {
+          MPI_Send(nullptr, 0, MPI_BYTE, rank, stop_job, MPI_COMM_WORLD);
+          asked = true;
+        }
+      });
+    } catch (const std::exception& e) {  // the rank's job is in an unknown state: it cannot be given another
+      std::fprintf(stderr, "shearbox: rank 0 could not receive a message from rank %d (%s); ending the job (continue "
+                           "it with --resume)\n", rank, e.what());
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    }
     {
       const std::lock_guard<std::mutex> lock(m);
       ++traffic.messages;
@@ -298,6 +342,8 @@ std::string converse(int rank, const std::atomic<bool>* stop, Traffic& traffic, 
       Unpacker u{bytes};
       const auto kind = u.pod<Failure>();
       const std::string what = u.str();
+      const std::string state = u.str();
+      if (partial && !state.empty()) *partial = io::decode_shear_state(state, origin(rank), nullptr);
       switch (kind) {
         case Failure::simulation: throw SimulationError(what);
         case Failure::interrupted: throw Interrupted(what);
@@ -315,18 +361,19 @@ std::string converse(int rank, const std::atomic<bool>* stop, Traffic& traffic, 
     }
   }
 }
-std::string origin(int rank) { return "a message from rank " + std::to_string(rank); }
 }  // namespace
 
 Sample MpiBackend::prepare(const ShearBoxConfig& c, const std::atomic<bool>* stop, const SnapshotFn& frame,
                            double interval) {
   const int r = acquire();
   try {
+    const auto t0 = std::chrono::steady_clock::now();
     Packer k;
     k.str(io::encode_config(c));
     k.pod(interval);
     k.pod(static_cast<bool>(frame));
     send(r, prepare_job, k.b);
+    handled(t0);
     std::string bytes = converse(r, stop, traffic_, mutex_, [&](int tag, const std::string& m) {
       if (tag != snapshot) return;
       Unpacker u{m};
@@ -334,7 +381,9 @@ Sample MpiBackend::prepare(const ShearBoxConfig& c, const std::atomic<bool>* sto
       const double t = u.pod<double>();
       frame(io::decode_sample(u.str(), origin(r), nullptr).system, t);
     });
+    const auto t1 = std::chrono::steady_clock::now();
     Sample s = io::decode_sample(std::move(bytes), origin(r), nullptr);
+    handled(t1);
     release(r);
     return s;
   } catch (...) {
@@ -346,6 +395,7 @@ Sample MpiBackend::prepare(const ShearBoxConfig& c, const std::atomic<bool>* sto
 void MpiBackend::run(ShearTestState& state, const ShearBoxConfig& c, const ShearHooks& hooks, double checkpoint_every_s) {
   const int r = acquire();
   try {
+    const auto t0 = std::chrono::steady_clock::now();
     Packer k;
     k.str(io::encode_config(c));
     k.str(io::encode_shear_state(state, ""));
@@ -354,6 +404,7 @@ void MpiBackend::run(ShearTestState& state, const ShearBoxConfig& c, const Shear
     k.pod(static_cast<std::uint8_t>((hooks.progress ? 1 : 0) | (hooks.snapshot ? 2 : 0) | (hooks.load_snapshot ? 4 : 0) |
                                     (hooks.checkpoint ? 8 : 0)));
     send(r, test_job, k.b);
+    handled(t0);
     std::string bytes = converse(r, hooks.stop, traffic_, mutex_, [&](int tag, const std::string& m) {
       Unpacker u{m};
       if (tag == progress) {
@@ -369,8 +420,10 @@ void MpiBackend::run(ShearTestState& state, const ShearBoxConfig& c, const Shear
       } else if (tag == checkpoint) {
         hooks.checkpoint(io::decode_shear_state(m, origin(r), nullptr));
       }
-    });
+    }, &state);
+    const auto t1 = std::chrono::steady_clock::now();
     state = io::decode_shear_state(std::move(bytes), origin(r), nullptr);
+    handled(t1);
     release(r);
   } catch (...) {
     release(r);

@@ -5,6 +5,7 @@
 // sends back the state, bit for bit (io/state_codec.hpp). The other ranks read no command line and
 // write no file: they serve until rank 0 releases them.
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
@@ -18,7 +19,8 @@ namespace dem::cluster {
 // Counts of the messages rank 0 exchanged, for the overhead per test.
 struct Traffic {
   std::uint64_t jobs = 0, messages = 0, bytes = 0;
-  double wait_s = 0.0;  // rank 0's threads waiting for a result (the time the jobs took, seen from rank 0)
+  double wait_s = 0.0;      // rank 0's threads waiting for a result (the time the jobs took, seen from rank 0)
+  double handling_s = 0.0;  // rank 0 encoding and sending the jobs, decoding their results: its cost a job
 };
 
 // MPI_Init when the process was started by an MPI launcher (mpirun, srun: its environment says so),
@@ -55,6 +57,7 @@ class MpiBackend final : public runner::Backend {
   int acquire();
   void release(int rank);
   void send(int rank, int tag, const std::string& bytes);
+  void handled(std::chrono::steady_clock::time_point since);
   int ranks_;
   mutable std::mutex mutex_;
   std::condition_variable freed_;

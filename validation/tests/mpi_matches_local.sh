@@ -13,6 +13,8 @@ mpi=("$mpiexec" --oversubscribe -n 3)
 
 same_files() {  # every file of run $1 but the ones that carry a wall-clock time, byte for byte in run $2
   local a=$1 b=$2 f n=0
+  diff <(cd "$a" && find . -type f ! -name '*.png' | sort) <(cd "$b" && find . -type f ! -name '*.png' | sort) ||
+    { echo "FAIL: $b and $a do not hold the same files"; exit 1; }
   while IFS= read -r f; do
     case "$f" in *.png|*/log.txt|*/command.json|*/summary.json|*/.shearbox.lock) continue ;; esac
     cmp "$a/$f" "$b/$f" || { echo "FAIL: $b/$f differs from $a/$f"; exit 1; }
