@@ -35,15 +35,53 @@ std::string shown(std::string_view s) {
 }
 }  // namespace
 
-MeasuredData parse_measured(std::string_view text, const std::string& name, std::size_t min_loads) {
-  const std::vector<std::string> peaks_cols = {"normal_load_N", "peak_shear_force_N"};
-  const std::vector<std::string> curve_cols = {"normal_load_N", "displacement_m", "shear_force_N", "dilation_m"};
+namespace {
+// What a column holds, and the factor to SI (a stress column: to Pa, then times the shear area).
+enum class Quantity { normal, peak, displacement, shear, dilation };
+struct ColumnName {
+  const char* name;
+  Quantity quantity;
+  double to_si;
+  bool stress;
+};
+constexpr ColumnName column_names[] = {
+    {"normal_load_N", Quantity::normal, 1.0, false},          {"normal_load_kN", Quantity::normal, 1e3, false},
+    {"normal_stress_Pa", Quantity::normal, 1.0, true},        {"normal_stress_kPa", Quantity::normal, 1e3, true},
+    {"peak_shear_force_N", Quantity::peak, 1.0, false},       {"peak_shear_force_kN", Quantity::peak, 1e3, false},
+    {"peak_shear_stress_Pa", Quantity::peak, 1.0, true},      {"peak_shear_stress_kPa", Quantity::peak, 1e3, true},
+    {"displacement_m", Quantity::displacement, 1.0, false},   {"displacement_mm", Quantity::displacement, 1e-3, false},
+    {"shear_force_N", Quantity::shear, 1.0, false},           {"shear_force_kN", Quantity::shear, 1e3, false},
+    {"shear_stress_Pa", Quantity::shear, 1.0, true},          {"shear_stress_kPa", Quantity::shear, 1e3, true},
+    {"dilation_m", Quantity::dilation, 1.0, false},           {"dilation_mm", Quantity::dilation, 1e-3, false},
+    {"vertical_displacement_m", Quantity::dilation, 1.0, false},
+    {"vertical_displacement_mm", Quantity::dilation, 1e-3, false},
+};
+constexpr int quantities = 5;
+const char* quantity_name(Quantity q) {
+  constexpr const char* names[] = {"normal load or stress", "peak shear force or stress", "displacement",
+                                   "shear force or stress", "dilation"};
+  return names[static_cast<int>(q)];
+}
+std::string accepted_columns() {
+  std::string t;
+  for (const auto& c : column_names) {
+    if (!t.empty()) t += ", ";
+    t += c.name;
+  }
+  return t;
+}
+}  // namespace
+
+MeasuredData parse_measured(std::string_view text, const std::string& name, std::size_t min_loads, double area_m2) {
   auto fail = [&](std::size_t line, const std::string& what) -> MeasuredDataError {
     return MeasuredDataError(name + ":" + std::to_string(line) + ": " + what);
   };
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte-order mark (spreadsheets)
   MeasuredData d;
   std::vector<std::string> header;
+  std::vector<const ColumnName*> column;  // per column of the file
+  int at[quantities];                      // the file's column of each quantity (-1: absent)
+  double last_raw = 0.0, last_x_raw = 0.0;  // the previous load and displacement, in the file's units
   std::size_t line_no = 0, start = 0, last_line = 0;
   while (start <= text.size()) {
     const auto nl = text.find('\n', start);
@@ -56,21 +94,40 @@ MeasuredData parse_measured(std::string_view text, const std::string& name, std:
     const auto fields = split(line);
     if (header.empty()) {
       for (auto f : fields) header.emplace_back(f);
-      const bool peaks = header == peaks_cols;
-      const bool curves = (header.size() == 3 || header.size() == 4) &&
-                          std::equal(header.begin(), header.end(), curve_cols.begin());
-      if (!peaks && !curves) {
-        std::string got;
-        for (const auto& h : header) {
-          if (!got.empty()) got += ',';
-          got += shown(h);
-        }
-        throw fail(line_no, "the header is " + got +
-                                "; expected the columns normal_load_N,peak_shear_force_N (peaks) or "
-                                "normal_load_N,displacement_m,shear_force_N[,dilation_m] (curves)");
+      std::fill(std::begin(at), std::end(at), -1);
+      std::string got;
+      for (const auto& h : header) {
+        if (!got.empty()) got += ',';
+        got += shown(h);
       }
+      const std::string expected =
+          "; expected the columns normal_load_N,peak_shear_force_N (peaks) or "
+          "normal_load_N,displacement_m,shear_force_N[,dilation_m] (curves), in any order, each with its unit "
+          "as the suffix (accepted: " + accepted_columns() + ")";
+      for (std::size_t c = 0; c < header.size(); ++c) {
+        const ColumnName* known = nullptr;
+        for (const auto& n : column_names)
+          if (header[c] == n.name) known = &n;
+        if (!known) throw fail(line_no, "the header is " + got + ": column " + shown(header[c]) + " is none of them" + expected);
+        int& slot = at[static_cast<int>(known->quantity)];
+        if (slot >= 0)
+          throw fail(line_no, "the header is " + got + ": the " + quantity_name(known->quantity) + " is given twice (" +
+                                  header[slot] + " and " + header[c] + ")");
+        slot = static_cast<int>(c);
+        column.push_back(known);
+      }
+      auto has = [&](Quantity q) { return at[static_cast<int>(q)] >= 0; };
+      const bool peaks = header.size() == 2 && has(Quantity::normal) && has(Quantity::peak);
+      const bool curves = (header.size() == 3 || header.size() == 4) && has(Quantity::normal) &&
+                          has(Quantity::displacement) && has(Quantity::shear) &&
+                          (header.size() == 3 || has(Quantity::dilation));
+      if (!peaks && !curves) throw fail(line_no, "the header is " + got + expected);
+      for (std::size_t c = 0; c < header.size(); ++c)
+        if (column[c]->stress && !(area_m2 > 0.0))
+          throw fail(line_no, "column " + header[c] + " is a stress; its force needs the shear area of the box, "
+                                  "which comes from the configuration (--config), and none was given");
       d.has_curves = curves;
-      d.has_dilation = header.size() == 4;
+      d.has_dilation = has(Quantity::dilation);
       continue;
     }
     if (fields.size() != header.size())
@@ -84,34 +141,48 @@ MeasuredData parse_measured(std::string_view text, const std::string& name, std:
       if (f.empty() || ec != std::errc() || ptr != end || !std::isfinite(v[c]))
         throw fail(line_no, "column " + header[c] + " is " + shown(f) + ", not a finite number");
       // A curve's force may dip below zero (load-cell zero, noise at the start); a peak may not.
-      const bool may_be_negative = header[c] == "dilation_m" || header[c] == "shear_force_N";
+      const Quantity q = column[c]->quantity;
+      const bool may_be_negative = q == Quantity::dilation || q == Quantity::shear;
       if (!may_be_negative && v[c] < 0.0)
         throw fail(line_no, "column " + header[c] + " is " + std::string(f) + "; it may not be negative");
     }
-    if (!(v[0] > 0.0)) throw fail(line_no, "normal_load_N is " + std::string(fields[0]) + "; a load must be > 0");
+    // In SI: forces [N] (a stress times the area), displacements [m].
+    auto si = [&](Quantity q) {
+      const int c = at[static_cast<int>(q)];
+      return v[c] * column[c]->to_si * (column[c]->stress ? area_m2 : 1.0);
+    };
+    const int normal = at[static_cast<int>(Quantity::normal)];
+    const std::string& normal_col = header[normal];
+    const double load = si(Quantity::normal);
+    if (!(v[normal] > 0.0)) throw fail(line_no, normal_col + " is " + std::string(fields[normal]) + "; a load must be > 0");
     if (!d.has_curves) {
-      if (!d.normal_loads_N.empty() && !(v[0] > d.normal_loads_N.back()))
-        throw fail(line_no, "normal_load_N " + std::string(fields[0]) + " does not increase (the row before has " +
-                                short_number(d.normal_loads_N.back()) + "); give the loads in increasing order");
-      d.normal_loads_N.push_back(v[0]);
-      d.peak_shear_force_N.push_back(v[1]);
+      if (!d.normal_loads_N.empty() && !(load > d.normal_loads_N.back()))
+        throw fail(line_no, normal_col + " " + std::string(fields[normal]) + " does not increase (the row before has " +
+                                short_number(last_raw) + "); give the loads in increasing order");
+      last_raw = v[normal];
+      d.normal_loads_N.push_back(load);
+      d.peak_shear_force_N.push_back(si(Quantity::peak));
       continue;
     }
-    if (d.curves.empty() || v[0] != d.curves.back().normal_load_N) {
-      if (!d.curves.empty() && !(v[0] > d.curves.back().normal_load_N))
-        throw fail(line_no, "normal_load_N " + std::string(fields[0]) + " after the curve at " +
-                                short_number(d.curves.back().normal_load_N) +
-                                " N: the loads do not increase (keep the rows of each load together, loads in "
+    if (d.curves.empty() || load != d.curves.back().normal_load_N) {
+      if (!d.curves.empty() && !(load > d.curves.back().normal_load_N))
+        throw fail(line_no, normal_col + " " + std::string(fields[normal]) + " after the curve at " +
+                                short_number(last_raw) +
+                                ": the loads do not increase (keep the rows of each load together, loads in "
                                 "increasing order)");
-      d.curves.push_back({v[0], {}, {}, {}});
+      last_raw = v[normal];
+      d.curves.push_back({load, {}, {}, {}});
     }
     MeasuredCurve& c = d.curves.back();
-    if (!c.displacement_m.empty() && v[1] < c.displacement_m.back())
-      throw fail(line_no, "displacement_m " + std::string(fields[1]) + " is below the row before's (" +
-                              short_number(c.displacement_m.back()) + "): a curve must not go back");
-    c.displacement_m.push_back(v[1]);
-    c.shear_force_N.push_back(v[2]);
-    if (d.has_dilation) c.dilation_m.push_back(v[3]);
+    const int disp = at[static_cast<int>(Quantity::displacement)];
+    const double x = si(Quantity::displacement);
+    if (!c.displacement_m.empty() && x < c.displacement_m.back())
+      throw fail(line_no, header[disp] + " " + std::string(fields[disp]) + " is below the row before's (" +
+                              short_number(last_x_raw) + "): a curve must not go back");
+    last_x_raw = v[disp];
+    c.displacement_m.push_back(x);
+    c.shear_force_N.push_back(si(Quantity::shear));
+    if (d.has_dilation) c.dilation_m.push_back(si(Quantity::dilation));
   }
   if (header.empty()) throw fail(line_no, "no header and no data (an empty file)");
   if (d.has_curves) {
@@ -129,11 +200,11 @@ MeasuredData parse_measured(std::string_view text, const std::string& name, std:
   return d;
 }
 
-MeasuredData read_measured(const std::string& path, std::size_t min_loads) {
+MeasuredData read_measured(const std::string& path, std::size_t min_loads, double area_m2) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw MeasuredDataError("cannot read the measured-data file " + path);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parse_measured(text, path, min_loads);
+  return parse_measured(text, path, min_loads, area_m2);
 }
 
 }  // namespace dem::io

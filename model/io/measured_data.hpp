@@ -1,11 +1,15 @@
 #pragma once
 // Measured direct shear data (the calibration and diagnosis inputs), as CSV with a header line:
-//   peaks:  normal_load_N,peak_shear_force_N
-//   curves: normal_load_N,displacement_m,shear_force_N[,dilation_m]
-// One row per peak, or one row per sample of each curve with the rows of one load together. Loads are
-// > 0 and increase (row by row for peaks, block by block for curves); at least two loads; every value
-// is a finite number, none negative except the dilation (a contraction) and a curve's force (a load-cell zero or noise near 0). Blank lines and
-// lines starting with '#' are skipped. Every rejection names the line and the problem.
+//   peaks:  normal load, peak shear                      e.g. normal_load_N,peak_shear_force_N
+//   curves: normal load, displacement, shear[, dilation]  e.g. normal_stress_kPa,displacement_mm,shear_stress_kPa
+// Each column is named by its quantity and its unit (the list in measured_data.cpp, docs/user-guide.md,
+// measured data): forces in N or kN, stresses in Pa or kPa (turned into forces with the box's shear
+// area), displacements in m or mm; dilation or vertical_displacement (positive: the specimen grows). The
+// columns may come in any order. One row per peak, or one row per sample of each curve with the rows of
+// one load together. Loads are > 0 and increase (row by row for peaks, block by block for curves); at
+// least two loads; every value is a finite number, none negative except the dilation (a contraction)
+// and a curve's force (a load-cell zero or noise near 0). Blank lines and lines starting with '#' are
+// skipped. Every rejection names the line and the problem. Values are kept in SI (N, m).
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -31,7 +35,9 @@ struct MeasuredData {
 
 // name: what the messages call the input (a file name). min_loads: 2 for data that is fitted (a
 // calibration, a Mohr-Coulomb fit, the diagnosis' training data); 1 for held-out data, only predicted.
-MeasuredData parse_measured(std::string_view text, const std::string& name, std::size_t min_loads = 2);
-MeasuredData read_measured(const std::string& path, std::size_t min_loads = 2);
+// area_m2: the shear area that turns stress columns into forces (0: none known; a stress is refused).
+MeasuredData parse_measured(std::string_view text, const std::string& name, std::size_t min_loads = 2,
+                            double area_m2 = 0.0);
+MeasuredData read_measured(const std::string& path, std::size_t min_loads = 2, double area_m2 = 0.0);
 
 }  // namespace dem::io

@@ -136,7 +136,7 @@ CalibrationRun run_calibration(CalibrateOptions o, const std::atomic<bool>* stop
       o.out = o.resume;
     }
     const io::SeriesConfig cfg = io::load_series(o.config, o.sets);
-    const auto data = io::read_measured(o.measured);
+    const auto data = io::read_measured(o.measured, 2, io::shear_area(cfg));  // stresses on the series' area
     io::check_measured(data, cfg, o.measured);
     const calibration::Measured m = io::to_measured(data);
     if (o.packings < 1 || o.packings > 20)

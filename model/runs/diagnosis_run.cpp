@@ -36,11 +36,11 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
     if (const fs::path parent = fs::absolute(o.json_out).parent_path(); !fs::is_directory(parent))
       throw io::ConfigError("--json " + o.json_out + ": the folder " + parent.string() + " does not exist");
     cfg = io::load_series(o.config, o.sets);
-    const auto train_data = io::read_measured(o.measured);
+    const auto train_data = io::read_measured(o.measured, 2, io::shear_area(cfg));  // stresses on the series' area
     io::check_measured(train_data, cfg, o.measured);
     train = io::to_measured(train_data);
     if (!o.check.empty()) {
-      const auto check_data = io::read_measured(o.check, 1);  // held out: predicted, never fitted
+      const auto check_data = io::read_measured(o.check, 1, io::shear_area(cfg));  // held out: predicted, never fitted
       io::check_measured(check_data, cfg, o.check);
       check = io::to_measured(check_data);
     }

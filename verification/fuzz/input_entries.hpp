@@ -29,7 +29,7 @@ inline std::string consume_config(std::string_view text) {
 
 inline std::string consume_measured(std::string_view text) {
   try {
-    (void)io::parse_measured(text, "measured.csv");
+    (void)io::parse_measured(text, "measured.csv", 2, 3.6e-3);  // stresses on a 60 mm x 60 mm box
     return "";
   } catch (const io::MeasuredDataError& e) {
     return e.what();

@@ -73,3 +73,25 @@ TEST_CASE("measured data: held-out data may have a single load, fitted data may 
   REQUIRE(d.curves.size() == 1);
   CHECK(d.peak_shear_force_N == std::vector<double>{80.0});
 }
+
+TEST_CASE("measured data in laboratory units: kPa and mm become N and m with the box's area, any column order",
+          "[verification]") {
+  const double area = 0.06 * 0.06;  // a 60 mm x 60 mm box
+  const auto d = dem::io::parse_measured(
+      "# lab export\nshear_stress_kPa,normal_stress_kPa,vertical_displacement_mm,displacement_mm\n"
+      "0,55.5,0,0\n20,55.5,-0.01,0.5\n28,55.5,0.02,1.0\n0,111,0,0\n35,111,-0.02,0.5\n51,111,-0.01,1.0\n",
+      "lab.csv", 2, area);
+  REQUIRE(d.has_curves);
+  REQUIRE(d.has_dilation);
+  CHECK(d.normal_loads_N[0] == Approx(55.5e3 * area).epsilon(1e-15));  // 199.8 N
+  CHECK(d.normal_loads_N[1] == Approx(111e3 * area).epsilon(1e-15));
+  CHECK(d.peak_shear_force_N[1] == Approx(51e3 * area).epsilon(1e-15));
+  CHECK(d.curves[0].displacement_m[2] == Approx(1e-3).epsilon(1e-15));
+  CHECK(d.curves[0].dilation_m[1] == Approx(-1e-5).epsilon(1e-15));
+  // kN and the same data in N give the same forces; a stress without an area is refused by name.
+  const auto kn = dem::io::parse_measured("normal_load_kN,peak_shear_force_kN\n0.2,0.179\n0.4,0.25\n", "kn.csv");
+  CHECK(kn.normal_loads_N == std::vector<double>{200.0, 400.0});
+  CHECK(kn.peak_shear_force_N[0] == Approx(179.0).epsilon(1e-15));
+  CHECK_THROWS_WITH(dem::io::parse_measured("normal_stress_kPa,peak_shear_stress_kPa\n55,30\n111,50\n", "s.csv"),
+                    Catch::Contains("s.csv:1: column normal_stress_kPa is a stress; its force needs the shear area"));
+}
