@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The MPI backend's gate (docs/cluster.md): under `mpirun -n 3` a series and a calibration give the same
+# The MPI backend's gate (docs/cluster.md): under `mpirun -n 3` a series, a calibration and synth give the same
 # bytes as on one machine (summary.json minus its run time, every curve, sample, checkpoint and journal
 # file); a job whose worker rank is killed with SIGKILL, or which is stopped whole with SIGTERM (a batch
 # scheduler at the end of its allocation), and is then resumed under mpirun gives the same results again.
@@ -58,6 +58,14 @@ took_calib=$(python3 -c "import time; print(time.time() - $start)")
 "${mpi[@]}" "$bin" calibrate "${calib[@]}" --out calib_mpi > calib_mpi.log
 grep "MPI, 3 ranks" calib_mpi.log
 same_files calib_local calib_mpi
+
+# synth (curves with a hidden effect and noise): the same bytes.
+synth=(--config "$data/golden/small.toml" --set protocol.shear_distance=0.001 --loads 50,100,150
+       --effect machine_compliance=20000 --noise 0.01)
+"$bin" synth "${synth[@]}" --out synth_local.csv > synth_local.log
+"${mpi[@]}" "$bin" synth "${synth[@]}" --out synth_mpi.csv > synth_mpi.log
+cmp synth_local.csv synth_mpi.csv || { echo "FAIL: synth under mpirun differs from the local run"; exit 1; }
+echo "  synth_mpi.csv identical to synth_local.csv"
 
 # 2. A worker rank killed mid-calibration: the job ends; --resume under mpirun takes the finished tests
 #    from the journal rank 0 kept and ends with the same calibration.
