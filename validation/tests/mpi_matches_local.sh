@@ -45,19 +45,22 @@ series=(--config "$data/golden/small.toml" --set protocol.shear_distance=0.002 -
 calib=(--measured "$data/golden/small_peaks.csv" --config "$data/golden/small.toml" --set protocol.shear_distance=0.001
        --set series.threads=2 --packings 1 --fit one_load --no-leave-one-out)
 
-# 1. Byte-identical to the local run.
-start=$(date +%s.%N)
-"$bin" series "${series[@]}" --out series_local > series_local.log
-took_series=$(python3 -c "import time; print(time.time() - $start)")
-"${mpi[@]}" "$bin" series "${series[@]}" --out series_mpi > series_mpi.log
-grep "MPI, 3 ranks" series_mpi.log
-same_files series_local series_mpi
-start=$(date +%s.%N)
-"$bin" calibrate "${calib[@]}" --out calib_local > calib_local.log
-took_calib=$(python3 -c "import time; print(time.time() - $start)")
-"${mpi[@]}" "$bin" calibrate "${calib[@]}" --out calib_mpi > calib_mpi.log
-grep "MPI, 3 ranks" calib_mpi.log
-same_files calib_local calib_mpi
+# 1. Byte-identical to the local run. local_and_mpi COMMAND NAME ARGS...: runs both into NAME_local and
+#    NAME_mpi, compares them, and leaves the local run's time in $took.
+local_and_mpi() {
+  local command=$1 name=$2 start
+  shift 2
+  start=$(date +%s.%N)
+  "$bin" "$command" "$@" --out "${name}_local" > "${name}_local.log"
+  took=$(python3 -c "import time; print(time.time() - $start)")
+  "${mpi[@]}" "$bin" "$command" "$@" --out "${name}_mpi" > "${name}_mpi.log"
+  grep "MPI, 3 ranks" "${name}_mpi.log"
+  same_files "${name}_local" "${name}_mpi"
+}
+local_and_mpi series series "${series[@]}"
+took_series=$took
+local_and_mpi calibrate calib "${calib[@]}"
+took_calib=$took
 
 # synth (curves with a hidden effect and noise): the same bytes.
 synth=(--config "$data/golden/small.toml" --set protocol.shear_distance=0.001 --loads 50,100,150
