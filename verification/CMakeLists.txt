@@ -2,6 +2,7 @@
 add_library(dem_verification
   catalogue/catalogue.cpp
   catalogue/contact_cases.cpp
+  catalogue/law_cases.cpp
   catalogue/integrator_cases.cpp
   catalogue/system_cases.cpp
   catalogue/bond_cases.cpp

@@ -47,12 +47,20 @@ struct ContactForce {
 // How the tensile part of the normal damping near separation is treated (docs/theory.md, the contact model).
 enum class TensileDamping { keep, clip };
 
+// What a law's tangential history holds, and so how its tangential force answers a change of the
+// overlap while the contact sticks (docs/theory.md, tangential history):
+//   total_displacement: Ft = -St(dn) xi, a function of the current overlap and displacement xi;
+//   incremental_force:  dFt = -St(dn) vt dt, so Ft keeps the stiffness of the overlap it was built at.
+// The law-specific catalogue cases check each law against the closed form of its own kind.
+enum class TangentialSpring { total_displacement, incremental_force };
+
 template <class L>
 concept ContactLaw = requires(const L law, const PairParams& p, const ContactState& s, ContactHistory& h) {
   { L::name } -> std::convertible_to<std::string_view>;
   { L::description } -> std::convertible_to<std::string_view>;
   { law.evaluate(p, s, h) } -> std::same_as<ContactForce>;
   { law.tensile } -> std::convertible_to<TensileDamping>;
+  { L::spring } -> std::convertible_to<TangentialSpring>;
 };
 
 // sqrt(5/6), the EDEM damping prefactor (Tsuji et al. 1992 form as given in the EDEM theory guide).

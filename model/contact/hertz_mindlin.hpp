@@ -62,6 +62,7 @@ struct HertzMindlinEDEM {
   static constexpr std::string_view name = "hertz_mindlin";
   static constexpr std::string_view description =
       "EDEM Hertz-Mindlin no-slip: total tangential displacement history, Ft = -St(dn) * delta_t";
+  static constexpr TangentialSpring spring = TangentialSpring::total_displacement;
   TensileDamping tensile = TensileDamping::keep;
 
   [[gnu::always_inline]] ContactForce evaluate(const PairParams& p, const ContactState& s, ContactHistory& h) const {
@@ -86,6 +87,7 @@ struct HertzMindlinIncremental {
   static constexpr std::string_view name = "hertz_mindlin_incremental";
   static constexpr std::string_view description =
       "Hertz-Mindlin with incremental tangential force, dFt = -St(dn) vt dt";
+  static constexpr TangentialSpring spring = TangentialSpring::incremental_force;
   TensileDamping tensile = TensileDamping::keep;
 
   [[gnu::always_inline]] ContactForce evaluate(const PairParams& p, const ContactState& s, ContactHistory& h) const {

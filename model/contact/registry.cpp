@@ -31,4 +31,8 @@ std::string_view law_name(const AnyLaw& law) {
   return std::visit([](const auto& l) { return std::string_view(std::decay_t<decltype(l)>::name); }, law);
 }
 
+TangentialSpring tangential_spring(const AnyLaw& law) {
+  return std::visit([](const auto& l) { return std::decay_t<decltype(l)>::spring; }, law);
+}
+
 }  // namespace dem

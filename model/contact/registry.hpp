@@ -29,5 +29,6 @@ std::vector<std::string> law_names();
 // The law with that name and the given tensile-damping option, or nullopt if no law has the name.
 std::optional<AnyLaw> make_law(std::string_view name, TensileDamping tensile = TensileDamping::keep);
 std::string_view law_name(const AnyLaw& law);
+TangentialSpring tangential_spring(const AnyLaw& law);
 
 }  // namespace dem

@@ -24,7 +24,7 @@ CaseResult at_least(std::string name, std::string quantity, double minimum, doub
 const std::vector<Group>& catalogue() {
   static const std::vector<Group> all = [] {
     std::vector<Group> g;
-    for (auto part : {contact_groups(), integrator_groups(), system_groups(), bond_groups()})
+    for (auto part : {contact_groups(), law_groups(), integrator_groups(), system_groups(), bond_groups()})
       g.insert(g.end(), part.begin(), part.end());
     return g;
   }();

@@ -49,5 +49,11 @@ std::vector<Group> contact_groups();
 std::vector<Group> integrator_groups();
 std::vector<Group> system_groups();
 std::vector<Group> bond_groups();
+std::vector<Group> law_groups();
+
+// The law-specific cases of `law` against the closed form of the history kind `assumed` (law_cases.cpp).
+// The catalogue runs them with the law's own kind; the tests also run them with the other kind, which
+// must fail, so that the cases really tell the laws apart.
+std::vector<CaseResult> tangential_history_cases(const AnyLaw& law, TangentialSpring assumed);
 
 }  // namespace dem::verification

@@ -45,3 +45,31 @@ TEST_CASE("the catalogue's cases are enrolled once per law, and once for the law
   CHECK(enrol.names.size() == expected);
   CHECK(law_names().size() >= 2);  // the law-agnostic groups really run more than one law
 }
+
+TEST_CASE("the law-specific cases tell the Hertz-Mindlin laws apart: each passes its own kind, fails the other",
+          "[verification][tangential_history]") {
+  for (const std::string& name : law_names()) {
+    const AnyLaw law = *make_law(name);
+    for (TangentialSpring kind : {TangentialSpring::total_displacement, TangentialSpring::incremental_force}) {
+      const bool own = kind == tangential_spring(law);
+      for (const CaseResult& r : tangential_history_cases(law, kind)) {
+        INFO(name << " against the " << (kind == TangentialSpring::total_displacement ? "total" : "incremental")
+                  << " closed form, " << r.name << ": expected " << r.expected << " measured " << r.measured);
+        // The first case (sticking at one overlap) is the same for both kinds; the others differ.
+        if (own || r.name == "tangential_history/stick")
+          CHECK(r.pass);
+        else
+          CHECK_FALSE(r.pass);
+      }
+    }
+  }
+  // Both kinds are registered, so the separation above is exercised in both directions.
+  bool total = false, incremental = false;
+  for (const std::string& name : law_names()) {
+    const TangentialSpring k = tangential_spring(*make_law(name));
+    total |= k == TangentialSpring::total_displacement;
+    incremental |= k == TangentialSpring::incremental_force;
+  }
+  CHECK(total);
+  CHECK(incremental);
+}

@@ -1,0 +1,124 @@
+// Law-specific checks: what a law's tangential history holds decides how its tangential force answers
+// a change of the overlap while the contact sticks (contact_law.hpp, TangentialSpring). Each law is
+// held to the closed form of its own kind, so the two Hertz-Mindlin laws pass different numbers here;
+// the cases and the Mindlin-Deresiewicz reference are in docs/verification.md, law-specific cases.
+#include <cmath>
+#include <string>
+
+#include "catalogue/catalogue.hpp"
+#include "materials/materials.hpp"
+
+namespace dem::verification {
+
+namespace {
+
+// One elastic (beta = 0), non-sliding (mu = 1e9) contact between two aluminium spheres, evaluated
+// directly; the normal stays along z unless a case turns it.
+struct Contact {
+  PairParams p;
+  ContactState s;
+  ContactHistory h;
+  Contact() {
+    MaterialTable t;
+    const int m = t.add({"al", 7.0e10, 0.3, 2700});
+    t.set_pair_material(m, m, {1.0, 1e9});
+    t.finalise();
+    p = t.pair(m, m);
+    p.beta = 0.0;
+    s.Rstar = 0.005;
+    s.mstar = 1e-3;
+    s.dt = 1e-7;
+    s.n = Vec3::UnitZ();
+  }
+  // St = 8 G* sqrt(R* dn), from the catalogue's own formula (not the law's).
+  double St(double overlap) const { return 8.0 * p.Gstar * std::sqrt(s.Rstar * overlap); }
+  // `steps` steps with tangential velocity vt along x while the overlap goes linearly to `overlap`.
+  ContactForce move(int steps, double vt, double overlap, const AnyLaw& law) {
+    const double vn = (overlap - s.overlap) / (steps * s.dt);  // > 0 approaching
+    const double start = s.overlap;
+    ContactForce f;
+    for (int k = 1; k <= steps; ++k) {
+      s.overlap = start + (overlap - start) * k / steps;
+      s.vrel = s.vrel_damping = Vec3(vt, 0, 0) + vn * s.n;
+      f = std::visit([&](const auto& l) { return l.evaluate(p, s, h); }, law);
+    }
+    return f;
+  }
+};
+
+}  // namespace
+
+// Stick at overlap d1 with tangential displacement xi, then, at fixed xi, load to d2 = 2.5 d1, unload to
+// d3 = 0.4 d1, and take xi back to zero at d3. Forces in units of F1 = St(d1) xi:
+//   total displacement:  sqrt(d2/d1), sqrt(d3/d1), 0        (Ft = St(dn) xi, path independent)
+//   incremental force:   1,           1,           1 - sqrt(d3/d1)   (Ft keeps the St it was built with)
+std::vector<CaseResult> tangential_history_cases(const AnyLaw& law, TangentialSpring assumed) {
+  std::vector<CaseResult> out;
+  const bool total = assumed == TangentialSpring::total_displacement;
+  const std::string kind = total ? "total displacement" : "incremental force";
+  const double d1 = 1.0e-5, d2 = 2.5e-5, d3 = 0.4e-5, vt = 0.01;
+  const int n = 10;
+  Contact c;
+  c.s.overlap = d1;
+  const double xi = n * vt * c.s.dt;
+  const ContactForce f1 = c.move(n, vt, d1, law);
+  const double F1 = c.St(d1) * xi;
+  out.push_back(check_rel("tangential_history/stick", "Ft [N] = St(d1) xi", F1, -f1.tangential.x(), 1e-9));
+  const ContactForce f2 = c.move(n, 0.0, d2, law);
+  out.push_back(check_abs("tangential_history/load_fixed_xi", "Ft / (St(d1) xi) [-], " + kind,
+                          total ? std::sqrt(d2 / d1) : 1.0, -f2.tangential.x() / F1, 1e-9));
+  const ContactForce f3 = c.move(n, 0.0, d3, law);
+  out.push_back(check_abs("tangential_history/unload_fixed_xi", "Ft / (St(d1) xi) [-], " + kind,
+                          total ? std::sqrt(d3 / d1) : 1.0, -f3.tangential.x() / F1, 1e-9));
+  const ContactForce f4 = c.move(n, -vt, d3, law);
+  out.push_back(check_abs("tangential_history/xi_back_to_zero", "Ft / (St(d1) xi) [-], " + kind,
+                          total ? 0.0 : 1.0 - std::sqrt(d3 / d1), -f4.tangential.x() / F1, 1e-9));
+  return out;
+}
+
+namespace {
+
+std::vector<CaseResult> tangential_history(const AnyLaw& law) {
+  return tangential_history_cases(law, tangential_spring(law));
+}
+
+// A stuck contact whose normal turns by 90 degrees about y in 1000 steps with no relative motion of the
+// contact points (the pair turning as a rigid body): any law's tangential force must turn with the pair,
+// keeping its magnitude and staying in the tangent plane.
+std::vector<CaseResult> turning_pair(const AnyLaw& law) {
+  std::vector<CaseResult> out;
+  Contact c;
+  c.s.overlap = 1.0e-5;
+  const ContactForce f0 = c.move(10, 0.01, 1.0e-5, law);  // Ft along -x, normal along z
+  const int steps = 1000;
+  const double turn = 0.5 * pi;
+  ContactForce f = f0;
+  for (int k = 1; k <= steps; ++k) {
+    const double a = turn * k / steps;
+    c.s.n = Vec3(std::sin(a), 0, std::cos(a));  // z turned about y by a: x goes to (cos a, 0, -sin a)
+    c.s.vrel = c.s.vrel_damping = Vec3::Zero();
+    f = std::visit([&](const auto& l) { return l.evaluate(c.p, c.s, c.h); }, law);
+  }
+  const Vec3 expected_dir = -Vec3(std::cos(turn), 0, -std::sin(turn));  // -x turned with the pair
+  const double mag0 = f0.tangential.norm(), mag = f.tangential.norm();
+  out.push_back(check_rel("turning_pair/magnitude", "|Ft| after the turn / before [-]", 1.0, mag / mag0, 1e-9));
+  out.push_back(check_abs("turning_pair/in_tangent_plane", "|Ft . n| / |Ft| [-]", 0.0,
+                          std::abs(f.tangential.dot(c.s.n)) / mag, 1e-9));
+  out.push_back(check_abs("turning_pair/direction", "angle between Ft and the turned Ft [rad]", 0.0,
+                          std::acos(std::min(1.0, f.tangential.dot(expected_dir) / mag)), 1e-6));
+  return out;
+}
+
+}  // namespace
+
+std::vector<Group> law_groups() {
+  return {
+      {"tangential_history", "law-specific: Ft after the overlap changes at fixed tangential displacement, against "
+                             "the closed form of the law's own history kind",
+       tangential_history},
+      {"turning_pair", "a stuck contact turned as a rigid body keeps its tangential force, turned with it",
+       turning_pair},
+  };
+}
+
+}  // namespace dem::verification
