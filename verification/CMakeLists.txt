@@ -35,3 +35,18 @@ discover_tests(verification_tests verification_cases "" verification fast)
 # The layers of model/CMakeLists.txt: no file includes a header of a higher layer.
 add_test(NAME layers.includes COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(layers.includes PROPERTIES LABELS "verification;fast")
+
+# The mutation score of the catalogue (scripts/mutation.py, docs/verification.md): the fast test checks
+# that every mutant still applies to this tree; the score itself rebuilds `shearbox` once per mutant
+# (about 50 min on two cores), so it is registered only on request: cmake -DSHEARBOX_MUTATION=ON, then
+# ctest -L mutation.
+add_test(NAME mutation.mutants_apply COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/mutation.py --check)
+set_tests_properties(mutation.mutants_apply PROPERTIES LABELS "verification;fast")
+option(SHEARBOX_MUTATION "Register the mutation-score test (label mutation; rebuilds shearbox once per mutant)" OFF)
+if(SHEARBOX_MUTATION)
+  set(mutation_dir ${CMAKE_BINARY_DIR}/mutation)
+  add_test(NAME mutation.catalogue
+           COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/mutation.py --work ${mutation_dir}
+                   --report ${mutation_dir}/report.md --json ${mutation_dir}/report.json)
+  set_tests_properties(mutation.catalogue PROPERTIES LABELS "verification;mutation" TIMEOUT 10800)
+endif()

@@ -69,9 +69,10 @@ void validate(const ImpactSetup& s) {
   }
 }
 
-ImpactResult run_impact(const ImpactSetup& s) {
+namespace {
+// The two bodies (or the body and the plane z = 0) as a System, not yet initialised.
+void build(System& sys, const ImpactSetup& s) {
   validate(s);
-  System sys;
   sys.law = *make_law(s.law, s.tensile);
   const int m1 = sys.materials.add(material_of(s.body1, "body1"));
   const int m2 = s.wall ? m1 : sys.materials.add(material_of(s.body2, "body2"));
@@ -83,13 +84,14 @@ ImpactResult run_impact(const ImpactSetup& s) {
     sys.particles.add(s.body2.position, s.body2.radius, s.body2.density, m2, s.body2.velocity, s.body2.spin);
   }
   sys.materials.finalise();
+}
 
-  // Normal direction from body 1 to the target, and the incident relative motion.
+ImpactResult plan(const System& sys, const ImpactSetup& s) {
   const Particles& p = sys.particles;
   const Vec3 n0 = s.wall ? Vec3(-Vec3::UnitZ()) : Vec3((s.body2.position - s.body1.position).normalized());
   const Vec3 v_before = s.wall ? s.body1.velocity : Vec3(s.body1.velocity - s.body2.velocity);
   const double vn0 = v_before.dot(n0);
-  const PairParams& pp = s.wall ? sys.materials.wall_pair(m1, m1) : sys.materials.pair(m1, m2);
+  const PairParams& pp = s.wall ? sys.materials.wall_pair(0, 0) : sys.materials.pair(0, 1);
   const double Rstar = s.wall ? s.body1.radius : 1.0 / (1.0 / s.body1.radius + 1.0 / s.body2.radius);
   const double m1mass = p.mass[0];
   const double mstar = s.wall ? m1mass : 1.0 / (1.0 / m1mass + 1.0 / p.mass[1]);
@@ -112,73 +114,135 @@ ImpactResult run_impact(const ImpactSetup& s) {
       << " s); lower it or set impact.allow_large_dt = true";
     throw std::invalid_argument(o.str());
   }
+  return r;
+}
+
+ImpactFrame frame_of(const System& sys, bool wall) {
+  const Particles& p = sys.particles;
+  ImpactFrame f;
+  f.time = sys.time;
+  f.x1 = p.x[0];
+  f.v1 = p.v[0];
+  f.w1 = p.w[0];
+  if (!wall) {
+    f.x2 = p.x[1];
+    f.v2 = p.v[1];
+    f.w2 = p.w[1];
+  }
+  // Before the bodies come within the neighbour skin there is no pair (and no force).
+  if (wall) f.force1 = sys.wall_force_on(0, 0);
+  else if (!sys.neighbour_pairs().empty()) f.force1 = sys.pair_force(0);
+  return f;
+}
+}  // namespace
+
+ImpactResult plan_impact(const ImpactSetup& s) {
+  System sys;
+  build(sys, s);
+  return plan(sys, s);
+}
+
+ImpactInertia impact_inertia(const ImpactSetup& s) {
+  Particles p;
+  p.add(s.body1.position, s.body1.radius, s.body1.density, 0);
+  if (!s.wall) p.add(s.body2.position, s.body2.radius, s.body2.density, 0);
+  return {p.mass[0], p.inv_inertia[0], s.wall ? 0.0 : p.mass[1], s.wall ? 0.0 : p.inv_inertia[1]};
+}
+
+ImpactMeter::ImpactMeter(const ImpactSetup& s, const ImpactResult& plan, const ImpactInertia& inertia,
+                         const ImpactFrame& start)
+    : s_(s), inertia_(inertia), r_(plan) {
+  // Normal direction from body 1 to the target, and the incident relative motion.
+  n0_ = s.wall ? Vec3(-Vec3::UnitZ()) : Vec3((s.body2.position - s.body1.position).normalized());
+  v_before_ = s.wall ? start.v1 : Vec3(start.v1 - start.v2);
+  vn0_ = v_before_.dot(n0_);
+  vct_before_ = tangential(contact_point_velocity(start));
+  vt_before_ = tangential(v_before_);
+  if (vct_before_.norm() > 0.0) t_hat_ = vct_before_.normalized();
+  else if (vt_before_.norm() > 0.0) t_hat_ = vt_before_.normalized();
+  r_.incidence_angle_deg = std::atan2(vt_before_.norm(), vn0_) * 180.0 / pi;
+  r_.energy_before_J = kinetic_energy(start);
+  d_prev_ = overlap(start);
+  t_prev_ = start.time;
+  const double gap = std::max(0.0, -d_prev_);
+  step_limit_ = static_cast<std::uint64_t>((gap / vn0_ + 50.0 * r_.hertz_duration_s) / r_.dt) + 1000;
+}
+
+double ImpactMeter::overlap(const ImpactFrame& f) const {
+  return s_.wall ? s_.body1.radius - f.x1.z() : s_.body1.radius + s_.body2.radius - (f.x2 - f.x1).norm();
+}
+
+Vec3 ImpactMeter::contact_point_velocity(const ImpactFrame& f) const {  // of body 1 relative to body 2 / wall, lever arms = radii
+  Vec3 v = f.v1 + f.w1.cross(s_.body1.radius * n0_);
+  if (!s_.wall) v -= f.v2 + f.w2.cross(-s_.body2.radius * n0_);
+  return v;
+}
+
+double ImpactMeter::kinetic_energy(const ImpactFrame& f) const {  // in System::kinetic_energy's order
+  double e = 0.0;
+  e += 0.5 * inertia_.mass1 * f.v1.squaredNorm() + 0.5 / inertia_.inv_inertia1 * f.w1.squaredNorm();
+  if (!s_.wall) e += 0.5 * inertia_.mass2 * f.v2.squaredNorm() + 0.5 / inertia_.inv_inertia2 * f.w2.squaredNorm();
+  return e;
+}
+
+// Contact start and end are located by linear interpolation of the overlap between frames.
+bool ImpactMeter::add(const ImpactFrame& f) {
+  if (r_.separated) return true;
+  const double d = overlap(f);
+  if (d > 0.0) {
+    if (!started_) {
+      started_ = true;
+      t_start_ = t_prev_ + (f.time - t_prev_) * (-d_prev_) / (d - d_prev_);
+    }
+    r_.max_overlap_m = std::max(r_.max_overlap_m, d);
+    r_.max_normal_force_N = std::max(r_.max_normal_force_N, -f.force1.dot(n0_));
+  } else if (started_) {
+    const double t_end = t_prev_ + (f.time - t_prev_) * d_prev_ / (d_prev_ - d);
+    r_.separated = true;
+    r_.contact_duration_s = t_end - t_start_;
+    r_.steps_per_contact = r_.contact_duration_s / r_.dt;
+    const Vec3 v_after = s_.wall ? f.v1 : Vec3(f.v1 - f.v2);
+    r_.rebound_velocity = v_after;
+    r_.restitution_normal = -v_after.dot(n0_) / vn0_;
+    const double vtb = vt_before_.norm();
+    r_.restitution_tangential = vtb > 0.0 ? tangential(v_after).dot(vt_before_ / vtb) / vtb
+                                          : std::numeric_limits<double>::quiet_NaN();
+    const Vec3 vct_after = tangential(contact_point_velocity(f));
+    const double vctb = vct_before_.norm();
+    r_.restitution_contact_tangential =
+        vctb > 0.0 ? -vct_after.dot(t_hat_) / vctb : std::numeric_limits<double>::quiet_NaN();
+    r_.rebound_angle_deg = std::atan2(vct_after.dot(t_hat_), -v_after.dot(n0_)) * 180.0 / pi;
+    r_.rebound_spin = f.w1;
+    r_.body2_rebound_spin = s_.wall ? Vec3::Zero() : f.w2;
+    r_.energy_after_J = kinetic_energy(f);
+    return true;
+  }
+  d_prev_ = d;
+  t_prev_ = f.time;
+  return false;
+}
+
+ImpactResult ImpactMeter::result() const {
+  if (!r_.separated) throw std::runtime_error("impact: the bodies did not separate within the step limit");
+  return r_;
+}
+
+ImpactResult run_impact(const ImpactSetup& s) {
+  System sys;
+  build(sys, s);
+  ImpactResult r = plan(sys, s);
   sys.settings.dt = r.dt;
   sys.settings.skin = 0.5 * std::min(s.body1.radius, s.wall ? s.body1.radius : s.body2.radius);
-
-  auto rel_velocity = [&] { return s.wall ? p.v[0] : Vec3(p.v[0] - p.v[1]); };
-  auto overlap = [&] {
-    return s.wall ? p.radius[0] - p.x[0].z() : p.radius[0] + p.radius[1] - (p.x[1] - p.x[0]).norm();
-  };
-  auto contact_point_velocity = [&] {  // of body 1 relative to body 2 / wall, lever arms = radii
-    Vec3 v = p.v[0] + p.w[0].cross(p.radius[0] * n0);
-    if (!s.wall) v -= p.v[1] + p.w[1].cross(-p.radius[1] * n0);
-    return v;
-  };
-  auto tangential = [&](const Vec3& v) { return Vec3(v - n0 * v.dot(n0)); };
-
-  const Vec3 vct_before = tangential(contact_point_velocity());
-  const Vec3 vt_before = tangential(v_before);
-  Vec3 t_hat = Vec3::Zero();
-  if (vct_before.norm() > 0.0) t_hat = vct_before.normalized();
-  else if (vt_before.norm() > 0.0) t_hat = vt_before.normalized();
-  r.incidence_angle_deg = std::atan2(vt_before.norm(), vn0) * 180.0 / pi;
-  r.energy_before_J = sys.kinetic_energy();
-
-  // Free flight to contact, then the contact, then until the bodies separate.
+  const ImpactInertia inertia{sys.particles.mass[0], sys.particles.inv_inertia[0],
+                              s.wall ? 0.0 : sys.particles.mass[1], s.wall ? 0.0 : sys.particles.inv_inertia[1]};
   sys.initialise();
-  const double gap = std::max(0.0, -overlap());
-  const std::uint64_t max_steps = static_cast<std::uint64_t>((gap / vn0 + 50.0 * r.hertz_duration_s) / r.dt) + 1000;
-  // Contact start and end are located by linear interpolation of the overlap between steps.
-  bool started = false;
-  double t_start = 0.0, t_end = 0.0, d_prev = overlap(), t_prev = sys.time;
-  for (std::uint64_t k = 0; k < max_steps; ++k) {
+  ImpactMeter meter(s, r, inertia, frame_of(sys, s.wall));
+  // Free flight to contact, then the contact, then until the bodies separate.
+  for (std::uint64_t k = 0; k < meter.step_limit(); ++k) {
     sys.step();
-    const double d = overlap();
-    if (d > 0.0) {
-      if (!started) {
-        started = true;
-        t_start = t_prev + (sys.time - t_prev) * (-d_prev) / (d - d_prev);
-      }
-      r.max_overlap_m = std::max(r.max_overlap_m, d);
-      const Vec3 f1 = s.wall ? sys.wall_force_on(0, 0) : sys.pair_force(0);
-      r.max_normal_force_N = std::max(r.max_normal_force_N, -f1.dot(n0));
-    } else if (started) {
-      t_end = t_prev + (sys.time - t_prev) * d_prev / (d_prev - d);
-      r.separated = true;
-      break;
-    }
-    d_prev = d;
-    t_prev = sys.time;
+    if (meter.add(frame_of(sys, s.wall))) break;
   }
-  if (!r.separated) throw std::runtime_error("impact: the bodies did not separate within the step limit");
-  r.contact_duration_s = t_end - t_start;
-  r.steps_per_contact = r.contact_duration_s / r.dt;
-
-  const Vec3 v_after = rel_velocity();
-  r.rebound_velocity = v_after;
-  r.restitution_normal = -v_after.dot(n0) / vn0;
-  const double vtb = vt_before.norm();
-  r.restitution_tangential = vtb > 0.0 ? tangential(v_after).dot(vt_before / vtb) / vtb
-                                       : std::numeric_limits<double>::quiet_NaN();
-  const Vec3 vct_after = tangential(contact_point_velocity());
-  const double vctb = vct_before.norm();
-  r.restitution_contact_tangential =
-      vctb > 0.0 ? -vct_after.dot(t_hat) / vctb : std::numeric_limits<double>::quiet_NaN();
-  r.rebound_angle_deg = std::atan2(vct_after.dot(t_hat), -v_after.dot(n0)) * 180.0 / pi;
-  r.rebound_spin = p.w[0];
-  r.body2_rebound_spin = s.wall ? Vec3::Zero() : Vec3(p.w[1]);
-  r.energy_after_J = sys.kinetic_energy();
-  return r;
+  return meter.result();
 }
 
 }  // namespace dem

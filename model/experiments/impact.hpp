@@ -2,6 +2,7 @@
 // A two-body impact (sphere-sphere, or sphere on a rigid plane through the origin with normal +z),
 // run through the full System (neighbour list, law, walls, integrator), and the quantities of the
 // Chung & Ooi (2011) benchmarks measured from it.
+#include <cstdint>
 #include <string>
 
 #include "contact/contact_law.hpp"
@@ -44,5 +45,51 @@ struct ImpactResult {
 // Throws std::invalid_argument with a message naming the offending key for invalid inputs.
 void validate(const ImpactSetup& s);
 ImpactResult run_impact(const ImpactSetup& s);
+
+// The plan of an impact without running it: dt, the Rayleigh time and the Hertz closed forms filled in
+// (the fields run_impact fills before its first step). Throws as run_impact does.
+ImpactResult plan_impact(const ImpactSetup& s);
+
+// One observation of the bodies, taken once per time step: what the Chung & Ooi quantities are measured
+// from. Body 2's fields are unused for a wall.
+struct ImpactFrame {
+  double time = 0.0;
+  Vec3 x1 = Vec3::Zero(), v1 = Vec3::Zero(), w1 = Vec3::Zero();
+  Vec3 x2 = Vec3::Zero(), v2 = Vec3::Zero(), w2 = Vec3::Zero();
+  Vec3 force1 = Vec3::Zero();  // the contact force on body 1
+};
+struct ImpactInertia {
+  double mass1 = 0.0, inv_inertia1 = 0.0, mass2 = 0.0, inv_inertia2 = 0.0;
+};
+// Mass and inverse moment of inertia of a body as Particles::add computes them.
+ImpactInertia impact_inertia(const ImpactSetup& s);
+
+// The measurement of an impact from its frames, so that a trajectory computed elsewhere (a peer code,
+// verification/peers) is measured exactly as run_impact measures this code's.
+class ImpactMeter {
+ public:
+  // `plan` from plan_impact; `start` the frame before the first step.
+  ImpactMeter(const ImpactSetup& s, const ImpactResult& plan, const ImpactInertia& inertia, const ImpactFrame& start);
+  // The frame one step after the previous one; true once the bodies have separated (this frame is then
+  // the rebound state).
+  bool add(const ImpactFrame& f);
+  // Steps within which the bodies must separate: the flight to contact plus 50 Hertz contact times.
+  std::uint64_t step_limit() const { return step_limit_; }
+  // Throws std::runtime_error if the bodies have not separated.
+  ImpactResult result() const;
+
+ private:
+  double overlap(const ImpactFrame& f) const;
+  Vec3 tangential(const Vec3& v) const { return v - n0_ * v.dot(n0_); }
+  Vec3 contact_point_velocity(const ImpactFrame& f) const;
+  double kinetic_energy(const ImpactFrame& f) const;
+  const ImpactSetup& s_;
+  ImpactInertia inertia_;
+  ImpactResult r_;
+  Vec3 n0_, v_before_, vt_before_, vct_before_, t_hat_ = Vec3::Zero();
+  double vn0_ = 0.0, t_start_ = 0.0, d_prev_ = 0.0, t_prev_ = 0.0;
+  bool started_ = false;
+  std::uint64_t step_limit_ = 0;
+};
 
 }  // namespace dem

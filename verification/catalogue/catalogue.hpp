@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "contact/registry.hpp"
+#include "experiments/impact.hpp"
 
 namespace dem::verification {
 
@@ -34,10 +35,15 @@ inline CaseResult check_abs(std::string name, std::string quantity, double expec
 
 CaseResult at_least(std::string name, std::string quantity, double minimum, double measured);
 
+// A two-body impact, run by this code with a registered law or by a peer code (verification/peers).
+using ImpactRunner = std::function<ImpactResult(const ImpactSetup&)>;
+
 struct Group {
   std::string name, description;
   std::function<std::vector<CaseResult>(const AnyLaw&)> run;
   bool law_independent = false;  // its result cannot depend on the contact law (bond-only cases)
+  // Groups of two-body impacts: the same cases through any impact runner (empty for other groups).
+  std::function<std::vector<CaseResult>(const ImpactRunner&)> run_impacts = {};
 };
 
 // Groups in the order they are reported.

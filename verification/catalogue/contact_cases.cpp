@@ -37,11 +37,9 @@ ImpactBody body(const Mat& m, double R, const Vec3& x, const Vec3& v, const Vec3
 }
 
 // A sphere of material m just above the plane z = 0 with velocity v and spin w.
-ImpactSetup on_wall(const AnyLaw& law, const Mat& m, double R, const Vec3& v, double e, double mu,
-                    const Vec3& w = Vec3::Zero()) {
+ImpactSetup on_wall(const Mat& m, double R, const Vec3& v, double e, double mu, const Vec3& w = Vec3::Zero()) {
   ImpactSetup s;
   s.wall = true;
-  s.law = std::string(law_name(law));
   s.body1 = body(m, R, Vec3(0, 0, R * 1.0001), v, w);
   s.restitution = e;
   s.friction = mu;
@@ -49,11 +47,10 @@ ImpactSetup on_wall(const AnyLaw& law, const Mat& m, double R, const Vec3& v, do
 }
 
 // Two spheres on the z axis, body 1 above body 2, just apart.
-ImpactSetup two_spheres(const AnyLaw& law, const Mat& m1, double R1, const Vec3& v1, const Vec3& w1, const Mat& m2,
-                        double R2, const Vec3& v2, const Vec3& w2, double e, double mu) {
+ImpactSetup two_spheres(const Mat& m1, double R1, const Vec3& v1, const Vec3& w1, const Mat& m2, double R2,
+                        const Vec3& v2, const Vec3& w2, double e, double mu) {
   ImpactSetup s;
   s.wall = false;
-  s.law = std::string(law_name(law));
   const double gap = 1e-4 * std::min(R1, R2);
   s.body1 = body(m1, R1, Vec3(0, 0, R1 + gap), v1, w1);
   s.body2 = body(m2, R2, Vec3(0, 0, -R2), v2, w2);
@@ -129,17 +126,17 @@ void push_impact(std::vector<CaseResult>& out, const std::string& name, const Im
   out.push_back(check_rel(name + "/duration", "t_c [s]", tc, r.contact_duration_s, tol));
 }
 
-std::vector<CaseResult> chung_ooi_1(const AnyLaw& law) {
+std::vector<CaseResult> chung_ooi_1(const ImpactRunner& run) {
   std::vector<CaseResult> out;
   struct Row {
     Mat m;
     double F, d, tc;
   };
   for (const Row& row : {Row{glass, 10.697e3, 274.11e-6, 40.339e-6}, Row{limestone, 7.108e3, 368.30e-6, 54.200e-6}}) {
-    ImpactSetup s = two_spheres(law, row.m, 0.010, Vec3(0, 0, -10), Vec3::Zero(), row.m, 0.010, Vec3(0, 0, 10),
+    ImpactSetup s = two_spheres(row.m, 0.010, Vec3(0, 0, -10), Vec3::Zero(), row.m, 0.010, Vec3(0, 0, 10),
                                 Vec3::Zero(), 1.0, 0.35);
     s.steps_per_contact = 400;
-    const ImpactResult r = run_impact(s);
+    const ImpactResult r = run(s);
     const std::string name = std::string("chung_ooi_1/") + row.m.name;
     push_impact(out, name, r, row.F, row.d, row.tc, 5e-3);
     out.push_back(check_abs(name + "/restitution", "e_out [-]", 1.0, r.restitution_normal, 1e-3));
@@ -147,28 +144,28 @@ std::vector<CaseResult> chung_ooi_1(const AnyLaw& law) {
   return out;
 }
 
-std::vector<CaseResult> chung_ooi_2(const AnyLaw& law) {
+std::vector<CaseResult> chung_ooi_2(const ImpactRunner& run) {
   std::vector<CaseResult> out;
   struct Row {
     Mat m;
     double F, d, tc;
   };
   for (const Row& row : {Row{al_alloy, 11.370e3, 49.717e-6, 731.65e-6}, Row{mg_alloy, 7.233e3, 52.123e-6, 767.06e-6}}) {
-    ImpactSetup s = on_wall(law, row.m, 0.10, Vec3(0, 0, -0.2), 1.0, 0.0);
+    ImpactSetup s = on_wall(row.m, 0.10, Vec3(0, 0, -0.2), 1.0, 0.0);
     s.steps_per_contact = 400;
-    const ImpactResult r = run_impact(s);
+    const ImpactResult r = run(s);
     push_impact(out, std::string("chung_ooi_2/") + row.m.name, r, row.F, row.d, row.tc, 5e-3);
   }
   return out;
 }
 
-std::vector<CaseResult> chung_ooi_3(const AnyLaw& law) {
+std::vector<CaseResult> chung_ooi_3(const ImpactRunner& run) {
   std::vector<CaseResult> out;
   for (const Mat& m : {al_oxide, cast_iron}) {
     for (double e : {0.2, 0.4, 0.6, 0.8, 1.0}) {
-      ImpactSetup s = on_wall(law, m, 0.0025, Vec3(0, 0, -3.9), e, 0.0);
+      ImpactSetup s = on_wall(m, 0.0025, Vec3(0, 0, -3.9), e, 0.0);
       s.steps_per_contact = 81;  // of the elastic contact time (the damped contacts last a little longer)
-      const ImpactResult r = run_impact(s);
+      const ImpactResult r = run(s);
       const std::string name = std::string("chung_ooi_3/") + m.name + "/e=" + std::to_string(e).substr(0, 3);
       out.push_back(check_abs(name, "e_out [-] (tensile damping kept)", e, r.restitution_normal, 2e-3));
       out.push_back(at_least(name + "/steps", "steps per contact", 80.0, r.steps_per_contact));
@@ -176,24 +173,24 @@ std::vector<CaseResult> chung_ooi_3(const AnyLaw& law) {
   }
   // With the total normal force clipped at zero the achieved restitution is higher (docs/theory.md, the contact model).
   for (auto [e, achieved] : {std::pair{0.2, 0.3249}, std::pair{0.5, 0.5503}, std::pair{0.8, 0.8081}}) {
-    ImpactSetup s = on_wall(law, al_oxide, 0.0025, Vec3(0, 0, -3.9), e, 0.0);
+    ImpactSetup s = on_wall(al_oxide, 0.0025, Vec3(0, 0, -3.9), e, 0.0);
     s.tensile = TensileDamping::clip;
     s.steps_per_contact = 400;
-    const ImpactResult r = run_impact(s);
+    const ImpactResult r = run(s);
     out.push_back(check_abs("chung_ooi_3/clipped/e=" + std::to_string(e).substr(0, 3), "e_out [-] (tensile damping clipped)",
                             achieved, r.restitution_normal, 2e-3));
   }
   return out;
 }
 
-std::vector<CaseResult> chung_ooi_4(const AnyLaw& law) {
+std::vector<CaseResult> chung_ooi_4(const ImpactRunner& run) {
   std::vector<CaseResult> out;
   const double v = 3.9, e = 0.98, mu = 0.092, R = 0.0025;
   for (const Mat& m : {al_oxide, al_alloy_33}) {
     for (double theta_deg : {40.0, 50.0, 60.0, 70.0, 80.0}) {
       const double th = theta_deg * pi / 180.0;
-      ImpactSetup s = on_wall(law, m, R, Vec3(v * std::sin(th), 0, -v * std::cos(th)), e, mu);
-      const ImpactResult r = run_impact(s);
+      ImpactSetup s = on_wall(m, R, Vec3(v * std::sin(th), 0, -v * std::cos(th)), e, mu);
+      const ImpactResult r = run(s);
       const std::string name = std::string("chung_ooi_4/") + m.name + "/theta=" + std::to_string(int(theta_deg));
       // Sliding throughout (tan theta >= 3.5 mu (1 + e)): rigid-body impulse relations.
       const double et = 1.0 - mu * (1.0 + e) / std::tan(th);
@@ -207,13 +204,13 @@ std::vector<CaseResult> chung_ooi_4(const AnyLaw& law) {
   return out;
 }
 
-std::vector<CaseResult> chung_ooi_5(const AnyLaw& law) {
+std::vector<CaseResult> chung_ooi_5(const ImpactRunner& run) {
   std::vector<CaseResult> out;
   const double vn = 5.0, mu = 0.3, R = 1e-5;
   for (const Mat& m : {steel, polyethylene}) {
     for (double vt : {15.0, 25.0, 40.0}) {  // vt/vn > 3.5 mu (1 + e) = 2.1: sliding
-      ImpactSetup s = on_wall(law, m, R, Vec3(vt, 0, -vn), 1.0, mu);
-      const ImpactResult r = run_impact(s);
+      ImpactSetup s = on_wall(m, R, Vec3(vt, 0, -vn), 1.0, mu);
+      const ImpactResult r = run(s);
       const double Omega = R * r.rebound_spin.y() / (mu * vn);  // Chung & Ooi write -R w'/(mu vn) in their axes
       out.push_back(check_rel(std::string("chung_ooi_5/") + m.name + "/vt=" + std::to_string(int(vt)),
                               "R omega'/(mu vn) [-]", 5.0, Omega, 2e-2));
@@ -222,12 +219,12 @@ std::vector<CaseResult> chung_ooi_5(const AnyLaw& law) {
   return out;
 }
 
-std::vector<CaseResult> chung_ooi_6(const AnyLaw& law) {
+std::vector<CaseResult> chung_ooi_6(const ImpactRunner& run) {
   std::vector<CaseResult> out;
   for (const Mat& m : {al_alloy_33, nylon}) {
     for (double w0 : {5.0, 10.0, 20.0, 50.0}) {
-      ImpactSetup s = on_wall(law, m, 0.10, Vec3(0, 0, -0.2), 0.5, 0.4, Vec3(0, w0, 0));
-      const ImpactResult r = run_impact(s);
+      ImpactSetup s = on_wall(m, 0.10, Vec3(0, 0, -0.2), 0.5, 0.4, Vec3(0, w0, 0));
+      const ImpactResult r = run(s);
       out.push_back(check_abs(std::string("chung_ooi_6/") + m.name + "/w0=" + std::to_string(int(w0)),
                               "beta = -v_ct'/v_ct [-]", 4.2 / w0 - 1.0, r.restitution_contact_tangential, 0.02));
     }
@@ -235,14 +232,14 @@ std::vector<CaseResult> chung_ooi_6(const AnyLaw& law) {
   return out;
 }
 
-std::vector<CaseResult> chung_ooi_7(const AnyLaw& law) {
+std::vector<CaseResult> chung_ooi_7(const ImpactRunner& run) {
   std::vector<CaseResult> out;
   for (const Mat& m : {al_alloy_33, copper}) {
     for (double w0 : {1.0, 10.0}) {
       // Equal spheres spinning in opposite senses: their contact points move together, so no friction acts.
-      ImpactSetup s = two_spheres(law, m, 0.10, Vec3(0, 0, -0.2), Vec3(0, w0, 0), m, 0.10, Vec3(0, 0, 0.2),
+      ImpactSetup s = two_spheres(m, 0.10, Vec3(0, 0, -0.2), Vec3(0, w0, 0), m, 0.10, Vec3(0, 0, 0.2),
                                   Vec3(0, -w0, 0), 0.5, 0.4);
-      const ImpactResult r = run_impact(s);
+      const ImpactResult r = run(s);
       const std::string name = std::string("chung_ooi_7/") + m.name + "/w0=" + std::to_string(int(w0));
       out.push_back(check_rel(name + "/spin1", "omega_1' [rad/s]", w0, r.rebound_spin.y(), 1e-9));
       out.push_back(check_rel(name + "/spin2", "omega_2' [rad/s]", -w0, r.body2_rebound_spin.y(), 1e-9));
@@ -253,15 +250,15 @@ std::vector<CaseResult> chung_ooi_7(const AnyLaw& law) {
   return out;
 }
 
-std::vector<CaseResult> chung_ooi_8(const AnyLaw& law) {
+std::vector<CaseResult> chung_ooi_8(const ImpactRunner& run) {
   std::vector<CaseResult> out;
   for (const Mat& m : {al_alloy_33, nylon}) {
     for (double w0 : {5.0, 10.0, 20.0, 50.0}) {
       // A spinning R = 0.1 sphere onto a resting R = 0.5 sphere of the same material (125 times heavier).
       // For two free spheres the contact-point slip changes by 3.5 mu (1+e) vn, as on a wall: beta = X - 1.
-      ImpactSetup s = two_spheres(law, m, 0.10, Vec3(0, 0, -0.2), Vec3(0, w0, 0), m, 0.50, Vec3::Zero(), Vec3::Zero(),
+      ImpactSetup s = two_spheres(m, 0.10, Vec3(0, 0, -0.2), Vec3(0, w0, 0), m, 0.50, Vec3::Zero(), Vec3::Zero(),
                                   0.5, 0.4);
-      const ImpactResult r = run_impact(s);
+      const ImpactResult r = run(s);
       out.push_back(check_abs(std::string("chung_ooi_8/") + m.name + "/w0=" + std::to_string(int(w0)),
                               "beta = -v_ct'/v_ct [-]", 4.2 / w0 - 1.0, r.restitution_contact_tangential, 0.02));
     }
@@ -269,19 +266,35 @@ std::vector<CaseResult> chung_ooi_8(const AnyLaw& law) {
   return out;
 }
 
+// A group of two-body impacts: run by this code with the law given, or by any impact runner (a peer).
+Group impact_group(std::string name, std::string description, std::vector<CaseResult> (*cases)(const ImpactRunner&)) {
+  Group g;
+  g.name = std::move(name);
+  g.description = std::move(description);
+  g.run = [cases](const AnyLaw& law) {
+    const std::string law_name_ = std::string(law_name(law));
+    return cases([&](ImpactSetup s) {
+      s.law = law_name_;
+      return run_impact(s);
+    });
+  };
+  g.run_impacts = cases;
+  return g;
+}
+
 }  // namespace
 
 std::vector<Group> contact_groups() {
   return {
       {"hertz_static", "Hertz force and stiffnesses, E*/G* mixing, Rayleigh time (closed forms)", hertz_static},
-      {"chung_ooi_1", "C&O test 1: equal spheres head-on, elastic", chung_ooi_1},
-      {"chung_ooi_2", "C&O test 2: sphere on a rigid plane, elastic", chung_ooi_2},
-      {"chung_ooi_3", "C&O test 3: restitution sweep on a plane; clipped tensile damping", chung_ooi_3},
-      {"chung_ooi_4", "C&O test 4: oblique impact, sliding regime", chung_ooi_4},
-      {"chung_ooi_5", "C&O test 5: oblique impact, vt swept, sliding regime", chung_ooi_5},
-      {"chung_ooi_6", "C&O test 6: spinning sphere on a plane", chung_ooi_6},
-      {"chung_ooi_7", "C&O test 7: counter-spinning equal spheres", chung_ooi_7},
-      {"chung_ooi_8", "C&O test 8: spinning small sphere on a heavy large one", chung_ooi_8},
+      impact_group("chung_ooi_1", "C&O test 1: equal spheres head-on, elastic", chung_ooi_1),
+      impact_group("chung_ooi_2", "C&O test 2: sphere on a rigid plane, elastic", chung_ooi_2),
+      impact_group("chung_ooi_3", "C&O test 3: restitution sweep on a plane; clipped tensile damping", chung_ooi_3),
+      impact_group("chung_ooi_4", "C&O test 4: oblique impact, sliding regime", chung_ooi_4),
+      impact_group("chung_ooi_5", "C&O test 5: oblique impact, vt swept, sliding regime", chung_ooi_5),
+      impact_group("chung_ooi_6", "C&O test 6: spinning sphere on a plane", chung_ooi_6),
+      impact_group("chung_ooi_7", "C&O test 7: counter-spinning equal spheres", chung_ooi_7),
+      impact_group("chung_ooi_8", "C&O test 8: spinning small sphere on a heavy large one", chung_ooi_8),
   };
 }
 

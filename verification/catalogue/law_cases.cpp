@@ -55,7 +55,6 @@ struct Contact {
 std::vector<CaseResult> tangential_history_cases(const AnyLaw& law, TangentialSpring assumed) {
   std::vector<CaseResult> out;
   const bool total = assumed == TangentialSpring::total_displacement;
-  const std::string kind = total ? "total displacement" : "incremental force";
   const double d1 = 1.0e-5, d2 = 2.5e-5, d3 = 0.4e-5, vt = 0.01;
   const int n = 10;
   Contact c;
@@ -65,13 +64,13 @@ std::vector<CaseResult> tangential_history_cases(const AnyLaw& law, TangentialSp
   const double F1 = c.St(d1) * xi;
   out.push_back(check_rel("tangential_history/stick", "Ft [N] = St(d1) xi", F1, -f1.tangential.x(), 1e-9));
   const ContactForce f2 = c.move(n, 0.0, d2, law);
-  out.push_back(check_abs("tangential_history/load_fixed_xi", "Ft / (St(d1) xi) [-], " + kind,
+  out.push_back(check_abs("tangential_history/load_fixed_xi", "Ft / (St(d1) xi) [-]",
                           total ? std::sqrt(d2 / d1) : 1.0, -f2.tangential.x() / F1, 1e-9));
   const ContactForce f3 = c.move(n, 0.0, d3, law);
-  out.push_back(check_abs("tangential_history/unload_fixed_xi", "Ft / (St(d1) xi) [-], " + kind,
+  out.push_back(check_abs("tangential_history/unload_fixed_xi", "Ft / (St(d1) xi) [-]",
                           total ? std::sqrt(d3 / d1) : 1.0, -f3.tangential.x() / F1, 1e-9));
   const ContactForce f4 = c.move(n, -vt, d3, law);
-  out.push_back(check_abs("tangential_history/xi_back_to_zero", "Ft / (St(d1) xi) [-], " + kind,
+  out.push_back(check_abs("tangential_history/xi_back_to_zero", "Ft / (St(d1) xi) [-]",
                           total ? 0.0 : 1.0 - std::sqrt(d3 / d1), -f4.tangential.x() / F1, 1e-9));
   return out;
 }

@@ -100,7 +100,9 @@ int report_all_laws_markdown(const std::function<void(const std::string&)>& writ
         continue;
       }
       const CaseResult& m = per_law[l][k].second;
-      t += formatted(" %.6g (%.3g)%s |", m.measured, m.error, m.pass ? "" : " **FAIL**");
+      // A law-specific case holds each law to its own closed form: say so where it differs from the first law's.
+      const std::string own = m.expected == r.expected ? "" : formatted("; expected %.6g for this law", m.expected);
+      t += formatted(" %.6g (%.3g%s)%s |", m.measured, m.error, own.c_str(), m.pass ? "" : " **FAIL**");
     }
     t += "\n";
   }
