@@ -7,6 +7,7 @@ add_library(dem_verification
   catalogue/system_cases.cpp
   catalogue/bond_cases.cpp
   catalogue/report.cpp
+  peers/peers.cpp
 )
 target_include_directories(dem_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dem_verification PUBLIC dem_rig PRIVATE nlohmann_json::nlohmann_json)
@@ -50,3 +51,12 @@ if(SHEARBOX_MUTATION)
                    --report ${mutation_dir}/report.md --json ${mutation_dir}/report.json)
   set_tests_properties(mutation.catalogue PROPERTIES LABELS "verification;mutation" TIMEOUT 10800)
 endif()
+
+# Peer codes through the same catalogue (verification/peers, docs/verification.md): which two-body cases
+# Debian's LIGGGHTS and LAMMPS pass must match the stored expectation, so that a change in a peer's
+# behaviour (or in the catalogue) fails; `shearbox verify --peer P --expectation` rewrites the file.
+foreach(peer lammps liggghts)
+  add_test(NAME peers.${peer}
+           COMMAND $<TARGET_FILE:shearbox> verify --peer ${peer} --expect ${CMAKE_CURRENT_SOURCE_DIR}/peers/${peer}.expected)
+  set_tests_properties(peers.${peer} PROPERTIES LABELS "verification;peers;medium")
+endforeach()

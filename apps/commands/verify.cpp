@@ -1,12 +1,25 @@
 // `shearbox verify`: runs the verification catalogue (catalogue/report.hpp) for one contact law, or
-// for all of them, and prints the report. Exit status 1 if any case fails.
+// for all of them, and prints the report. Exit status 1 if any case fails. With --peer, the two-body
+// groups run in a peer code instead (verification/peers), optionally against a stored expectation.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <sstream>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
 
 #include "catalogue/catalogue.hpp"
 #include "catalogue/report.hpp"
 #include "commands/commands.hpp"
+#include "core/text.hpp"
+#include "peers/peers.hpp"
 
 namespace shearbox {
 
@@ -15,6 +28,8 @@ struct VerifyOptions {
   std::string law = std::string(dem::reference_law_name);
   std::vector<std::string> groups;
   bool json = false, markdown = false, list_laws = false, list_groups = false, all_laws = false;
+  std::string peer, expect, peer_dir;
+  bool expectation = false;
 };
 
 void print(const std::string& text) {
@@ -22,8 +37,119 @@ void print(const std::string& text) {
   std::fflush(stdout);
 }
 
+// The expectation file of --expect: lines "CASE pass" or "CASE fail"; '#' starts a comment.
+std::map<std::string, bool> read_expectation(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("--expect " + path + ": cannot read the file");
+  std::map<std::string, bool> out;
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    std::istringstream row(line);
+    std::string name, verdict;
+    if (!(row >> name)) continue;
+    if (!(row >> verdict) || (verdict != "pass" && verdict != "fail"))
+      throw std::runtime_error("--expect " + path + " line " + std::to_string(n) + ": \"" + line +
+                               "\" is not \"CASE pass\" or \"CASE fail\"");
+    out[name] = verdict == "pass";
+  }
+  return out;
+}
+
+int run_peer(const VerifyOptions& o) {
+  using dem::formatted;
+  using namespace dem::verification;
+  namespace fs = std::filesystem;
+  const auto& names = peers::peer_names();
+  if (std::find(names.begin(), names.end(), o.peer) == names.end()) {
+    std::cerr << "shearbox verify: --peer " << o.peer << " is not a known peer; allowed: liggghts, lammps\n";
+    return 2;
+  }
+  const std::string exe = peers::find_executable(o.peer);
+  if (exe.empty()) {
+    std::cerr << "shearbox verify: --peer " << o.peer << ": its executable (" << (o.peer == "lammps" ? "lmp" : "liggghts")
+              << ") is not on PATH; install Debian's package " << o.peer << " (bash scripts/setup.sh installs both)\n";
+    return 2;
+  }
+  std::map<std::string, bool> expected;
+  if (!o.expect.empty()) {
+    try {
+      expected = read_expectation(o.expect);
+    } catch (const std::exception& e) {
+      std::cerr << "shearbox verify: " << e.what() << "\n";
+      return 2;
+    }
+  }
+  const bool temporary = o.peer_dir.empty();
+  const fs::path dir = temporary ? fs::temp_directory_path() / ("shearbox-peer-" + std::to_string(getpid())) : fs::path(o.peer_dir);
+  fs::create_directories(dir);
+  peers::PeerRunner runner(o.peer, exe, dir.string());
+  const ImpactRunner run = [&runner](const dem::ImpactSetup& s) { return runner(s); };
+  std::vector<std::pair<std::string, CaseResult>> rows;  // (group, case)
+  for (const Group& g : catalogue()) {
+    if (!g.run_impacts) continue;
+    if (!o.groups.empty() && std::find(o.groups.begin(), o.groups.end(), g.name) == o.groups.end()) continue;
+    for (const CaseResult& r : g.run_impacts(run)) rows.emplace_back(g.name, r);
+  }
+  if (temporary) fs::remove_all(dir);
+
+  int failed = 0;
+  for (const auto& [g, r] : rows) failed += !r.pass;
+  if (o.expectation) {
+    print("# shearbox verify --peer " + o.peer + " --expectation: which catalogue cases the peer passes\n");
+    for (const auto& [g, r] : rows) print(r.name + (r.pass ? " pass\n" : " fail\n"));
+  } else if (o.json) {
+    nlohmann::json cases = nlohmann::json::array();
+    for (const auto& [g, r] : rows)
+      cases.push_back({{"name", r.name}, {"group", g}, {"quantity", r.quantity}, {"expected", r.expected},
+                       {"measured", std::isfinite(r.measured) ? nlohmann::json(r.measured) : nlohmann::json()},
+                       {"error", std::isfinite(r.error) ? nlohmann::json(r.error) : nlohmann::json()},
+                       {"tolerance", r.tolerance}, {"pass", r.pass}, {"note", peers::design_note(o.peer, r.name)}});
+    print(nlohmann::json{{"peer", o.peer}, {"executable", exe}, {"cases", cases}, {"passed", rows.size() - failed},
+                         {"failed", failed}, {"errors", runner.errors()}}.dump(2) + "\n");
+  } else {
+    const bool md = o.markdown;
+    print(md ? "| case | quantity | expected | " + o.peer + ": measured | error | tolerance | pass | note |\n|---|---|---|---|---|---|---|---|\n"
+             : formatted("%-44s %-40s %13s %13s %10s %10s %-5s %s\n", "case", "quantity", "expected", "measured",
+                         "error", "tolerance", "pass", "note"));
+    for (const auto& [g, r] : rows) {
+      const std::string note = r.pass ? "" : peers::design_note(o.peer, r.name);
+      print(md ? formatted("| %s | %s | %.6g | %.6g | %.3g | %.3g | %s | %s |\n", r.name.c_str(), r.quantity.c_str(),
+                           r.expected, r.measured, r.error, r.tolerance, r.pass ? "yes" : "**no**", note.c_str())
+               : formatted("%-44s %-40s %13.6g %13.6g %10.3g %10.3g %-5s %s\n", r.name.c_str(),
+                           r.quantity.substr(0, 40).c_str(), r.expected, r.measured, r.error, r.tolerance,
+                           r.pass ? "yes" : "NO", note.c_str()));
+    }
+    print(formatted("\npeer %s (%s): %zu passed, %d failed\n", o.peer.c_str(), exe.c_str(), rows.size() - failed, failed));
+    for (const std::string& e : runner.errors()) print("  not measured: " + e + "\n");
+  }
+  if (o.expect.empty()) return failed ? 1 : 0;
+  // Against the stored expectation: any case whose verdict changed, or that appeared or went, is reported.
+  int changed = 0;
+  for (const auto& [g, r] : rows) {
+    const auto it = expected.find(r.name);
+    if (it == expected.end()) {
+      std::cerr << "shearbox verify: " << r.name << ": not in " << o.expect << " (" << (r.pass ? "passes" : "fails") << ")\n";
+      ++changed;
+    } else if (it->second != r.pass) {
+      std::cerr << "shearbox verify: " << r.name << ": " << o.expect << " says " << (it->second ? "pass" : "fail")
+                << ", the peer now " << (r.pass ? "passes" : "fails") << " (" << r.quantity << ": expected " << r.expected
+                << ", measured " << r.measured << ")\n";
+      ++changed;
+    }
+    expected.erase(r.name);
+  }
+  for (const auto& [name, pass] : expected) {
+    std::cerr << "shearbox verify: " << name << ": in " << o.expect << " but not run\n";
+    ++changed;
+  }
+  if (changed) std::cerr << "shearbox verify: --peer " << o.peer << ": " << changed << " case(s) differ from " << o.expect << "\n";
+  return changed ? 1 : 0;
+}
+
 int run_verify(const VerifyOptions& o) {
   using namespace dem::verification;
+  if (!o.peer.empty()) return run_peer(o);
   if (o.list_laws) {
     for (const auto& n : dem::law_names()) std::cout << n << "\n";
     return 0;
@@ -70,6 +196,13 @@ Runner add_verify(CLI::App& app) {
                 "With --markdown: one table of the whole catalogue, a column per registered law (docs/verification.md)");
   sub->add_flag("--list-laws", o->list_laws, "List the registered contact laws");
   sub->add_flag("--list-groups", o->list_groups, "List the catalogue groups");
+  sub->add_option("--peer", o->peer,
+                  "Run the two-body groups (Chung & Ooi tests 1-8) in a peer code instead: liggghts or lammps "
+                  "(docs/verification.md, peer codes)");
+  sub->add_option("--expect", o->expect,
+                  "With --peer: compare which cases pass with this file (lines \"CASE pass|fail\"); exit 1 on any change");
+  sub->add_flag("--expectation", o->expectation, "With --peer: print which cases pass, in the --expect format");
+  sub->add_option("--peer-dir", o->peer_dir, "With --peer: keep each impact's deck, data and trajectory here");
   return [sub, o] { return sub->parsed() ? run_verify(*o) : -1; };
 }
 
