@@ -10,6 +10,7 @@ apply (its `from` line is not in the file exactly once) or did not compile; 2 ba
 unmutated tree does not pass its own catalogue.
 
   python3 scripts/mutation.py [--work DIR] [--only NAME ...] [--report FILE.md] [--json FILE.json]
+  python3 scripts/mutation.py --check     # only that every mutant applies to this tree (no build)
 """
 import argparse
 import filecmp
@@ -89,6 +90,8 @@ def main():
     ap.add_argument("--report", help="write the Markdown table here (atomically)")
     ap.add_argument("--json", dest="json_out", help="write the results as JSON here (atomically)")
     ap.add_argument("--jobs", type=int, default=2, help="build jobs (default 2)")
+    ap.add_argument("--check", action="store_true",
+                    help="only check that every mutant applies to this tree (its `from` occurs once), no build")
     ap.add_argument("--timeout", type=float, default=600, help="seconds allowed to one `shearbox verify` (default 600)")
     args = ap.parse_args()
 
@@ -103,6 +106,18 @@ def main():
         return 2
     if args.only:
         mutants = [m for m in mutants if m["name"] in args.only]
+    if args.check:
+        bad = []
+        for m in mutants:
+            with open(os.path.join(ROOT, m["file"])) as fh:
+                count = fh.read().count(m["from"])
+            if count != 1 or m["from"] == m["to"]:
+                bad.append(f"{m['name']}: `from` occurs {count} times in {m['file']}" if count != 1
+                           else f"{m['name']}: `to` equals `from`")
+        for b in bad:
+            print(f"mutation.py: {b}", file=sys.stderr)
+        print(f"{len(mutants) - len(bad)} of {len(mutants)} mutants apply to this tree")
+        return 1 if bad else 0
 
     src, bld = os.path.join(args.work, "src"), os.path.join(args.work, "build")
     sync_tree(src)

@@ -104,6 +104,14 @@ std::vector<CaseResult> hertz_static(const AnyLaw& law) {
         const ContactForce f2 = l.evaluate(elastic, s, h2);
         const double St_meas = -f2.tangential.dot(tdir) / (0.02 * s.dt);
         out.push_back(check_rel("hertz_static/tangential_stiffness", "St [N/m]", St, St_meas, 1e-12));
+        // The tangential damping coefficient 2 sqrt(5/6) |beta| sqrt(St m*), from one damped step (no sliding).
+        PairParams damped = p;
+        damped.mu = 1e9;
+        ContactHistory h3;
+        const ContactForce f3 = l.evaluate(damped, s, h3);
+        const double ct = (-f3.tangential.dot(tdir) - St * 0.02 * s.dt) / 0.02;
+        out.push_back(check_rel("hertz_static/tangential_damping", "c_t [N s/m] = 2 sqrt(5/6) |beta| sqrt(St m*)",
+                                2.0 * sqrt_5_6 * std::abs(p.beta) * std::sqrt(St * s.mstar), ct, 1e-9));
       },
       law);
   // G* against a hand value (E 7e10/nu 0.3 with E 2e11/nu 0.25):
@@ -271,13 +279,7 @@ Group impact_group(std::string name, std::string description, std::vector<CaseRe
   Group g;
   g.name = std::move(name);
   g.description = std::move(description);
-  g.run = [cases](const AnyLaw& law) {
-    const std::string law_name_ = std::string(law_name(law));
-    return cases([&](ImpactSetup s) {
-      s.law = law_name_;
-      return run_impact(s);
-    });
-  };
+  g.run = [cases](const AnyLaw& law) { return cases([&](const ImpactSetup& s) { return run_impact(s, law); }); };
   g.run_impacts = cases;
   return g;
 }

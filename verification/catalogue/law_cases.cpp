@@ -108,6 +108,40 @@ std::vector<CaseResult> turning_pair(const AnyLaw& law) {
   return out;
 }
 
+// The Coulomb limit of any law in this catalogue (docs/theory.md, the contact model): |Ft| <= mu Fn_elastic,
+// the cap taken on the elastic normal force, whatever the normal damping adds or removes; and a contact
+// that slid unloads elastically when the motion reverses (the history is reset to the capped force).
+std::vector<CaseResult> coulomb(const AnyLaw& law) {
+  std::vector<CaseResult> out;
+  for (double vn : {0.05, -0.05}) {  // approaching: the damping adds to Fn; separating: it removes
+    Contact c;
+    c.p.mu = 0.3;
+    c.p.beta = damping_ratio(0.5);
+    c.s.overlap = 1.0e-5;
+    c.s.vrel = c.s.vrel_damping = Vec3(2.0, 0, 0) + vn * c.s.n;
+    const ContactForce f = std::visit([&](const auto& l) { return l.evaluate(c.p, c.s, c.h); }, law);
+    const double fn_elastic = 4.0 / 3.0 * c.p.Estar * std::sqrt(c.s.Rstar) * std::pow(c.s.overlap, 1.5);
+    out.push_back(check_rel(std::string("coulomb/cap_on_elastic_force/") + (vn > 0 ? "approaching" : "separating"),
+                            "|Ft| / (mu Fn_elastic) [-] while sliding", 1.0, f.tangential.norm() / (c.p.mu * fn_elastic),
+                            1e-12));
+  }
+  // Slide along +x by three times the elastic limit, then move back by one and by a half limit.
+  Contact c;
+  c.p.mu = 0.3;
+  c.s.overlap = 1.0e-5;
+  const double cap = c.p.mu * 4.0 / 3.0 * c.p.Estar * std::sqrt(c.s.Rstar) * std::pow(c.s.overlap, 1.5);
+  const int m = 10;
+  const double v = cap / (c.St(c.s.overlap) * m * c.s.dt);  // m steps at v span the elastic limit
+  c.move(3 * m, v, c.s.overlap, law);
+  const ContactForce half = c.move(m / 2, -v, c.s.overlap, law);
+  const ContactForce back = c.move(m - m / 2, -v, c.s.overlap, law);
+  out.push_back(check_abs("coulomb/unload_after_sliding/half", "Ft_x / (mu Fn) after half the elastic range back [-]",
+                          -0.5, half.tangential.x() / cap, 1e-9));
+  out.push_back(check_abs("coulomb/unload_after_sliding/full", "Ft_x / (mu Fn) after the elastic range back [-]", 0.0,
+                          back.tangential.x() / cap, 1e-9));
+  return out;
+}
+
 }  // namespace
 
 std::vector<Group> law_groups() {
@@ -117,6 +151,8 @@ std::vector<Group> law_groups() {
        tangential_history},
       {"turning_pair", "a stuck contact turned as a rigid body keeps its tangential force, turned with it",
        turning_pair},
+      {"coulomb", "Coulomb cap on the elastic normal force whatever the damping; elastic unloading after sliding",
+       coulomb},
   };
 }
 
