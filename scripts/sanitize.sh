@@ -5,5 +5,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake --preset sanitize > /dev/null
-cmake --build build-sanitize -j "$(nproc)" --target verification_tests shearbox validation_tests
+cmake --build build-sanitize -j "$(nproc)" --target verification_tests shearbox validation_tests example_law
 ctest --preset sanitize

@@ -8,9 +8,10 @@ add_library(dem_verification
   catalogue/bond_cases.cpp
   catalogue/report.cpp
   peers/peers.cpp
+  plugins/plugin_loader.cpp
 )
 target_include_directories(dem_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dem_verification PUBLIC dem_rig PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(dem_verification PUBLIC dem_rig PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
 add_executable(verification_tests
   tests/main.cpp
@@ -58,5 +59,13 @@ endif()
 foreach(peer lammps liggghts)
   add_test(NAME peers.${peer}
            COMMAND $<TARGET_FILE:shearbox> verify --peer ${peer} --expect ${CMAKE_CURRENT_SOURCE_DIR}/peers/${peer}.expected)
-  set_tests_properties(peers.${peer} PROPERTIES LABELS "verification;peers;medium")
+  set_tests_properties(peers.${peer} PROPERTIES LABELS "peers;medium")
 endforeach()
+
+# The example contact-law plug-in (docs/add-a-contact-law.md): built against the C ABI header alone and
+# verified through the whole catalogue like a registered law.
+add_library(example_law MODULE plugins/example_law.cpp)
+target_include_directories(example_law PRIVATE ${PROJECT_SOURCE_DIR}/model)
+set_target_properties(example_law PROPERTIES PREFIX "lib")
+add_test(NAME plugin.example_law COMMAND $<TARGET_FILE:shearbox> verify --plugin $<TARGET_FILE:example_law>)
+set_tests_properties(plugin.example_law PROPERTIES LABELS "verification;fast")

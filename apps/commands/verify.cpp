@@ -9,6 +9,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <unistd.h>
@@ -20,6 +21,7 @@
 #include "commands/commands.hpp"
 #include "core/text.hpp"
 #include "peers/peers.hpp"
+#include "plugins/plugin_loader.hpp"
 
 namespace shearbox {
 
@@ -28,7 +30,7 @@ struct VerifyOptions {
   std::string law = std::string(dem::reference_law_name);
   std::vector<std::string> groups;
   bool json = false, markdown = false, list_laws = false, list_groups = false, all_laws = false;
-  std::string peer, expect, peer_dir;
+  std::string peer, expect, peer_dir, plugin;
   bool expectation = false;
 };
 
@@ -154,18 +156,31 @@ int run_verify(const VerifyOptions& o) {
     for (const auto& n : dem::law_names()) std::cout << n << "\n";
     return 0;
   }
+  std::optional<dem::AnyLaw> plugin;
+  if (!o.plugin.empty()) {
+    if (!o.peer.empty()) {
+      std::cerr << "shearbox verify: --plugin and --peer exclude each other (a plug-in is verified as a law)\n";
+      return 2;
+    }
+    try {
+      plugin = load_plugin_law(o.plugin);
+    } catch (const std::exception& e) {
+      std::cerr << "shearbox verify: " << e.what() << "\n";
+      return 2;
+    }
+  }
   if (o.all_laws) {
     if (!o.markdown || o.json || !o.groups.empty()) {
       std::cerr << "shearbox verify: --all-laws goes with --markdown only (the whole catalogue, a column per law)\n";
       return 2;
     }
-    return report_all_laws_markdown(print) ? 1 : 0;
+    return report_all_laws_markdown(print, plugin ? std::vector<dem::AnyLaw>{*plugin} : std::vector<dem::AnyLaw>{}) ? 1 : 0;
   }
   if (o.list_groups) {
     for (const Group& g : catalogue()) std::cout << g.name << "  " << g.description << "\n";
     return 0;
   }
-  const auto law = dem::make_law(o.law);
+  const auto law = plugin ? plugin : dem::make_law(o.law);
   if (!law) {
     std::string names;
     for (const auto& n : dem::law_names()) names += (names.empty() ? "" : ", ") + n;
@@ -181,7 +196,7 @@ int run_verify(const VerifyOptions& o) {
     }
   }
   const auto format = o.json ? ReportFormat::json : o.markdown ? ReportFormat::markdown : ReportFormat::table;
-  return report_law(*law, o.law, o.groups, format, print) ? 1 : 0;
+  return report_law(*law, std::string(dem::law_name(*law)), o.groups, format, print) ? 1 : 0;
 }
 }  // namespace
 
@@ -202,6 +217,9 @@ Runner add_verify(CLI::App& app) {
   sub->add_option("--expect", o->expect,
                   "With --peer: compare which cases pass with this file (lines \"CASE pass|fail\"); exit 1 on any change");
   sub->add_flag("--expectation", o->expectation, "With --peer: print which cases pass, in the --expect format");
+  sub->add_option("--plugin", o->plugin,
+                  "Verify the contact law of this plug-in (a shared library with the C ABI of model/contact/law_abi.h) "
+                  "instead of --law; with --all-laws --markdown, add its column (docs/add-a-contact-law.md)");
   sub->add_option("--peer-dir", o->peer_dir, "With --peer: keep each impact's deck, data and trajectory here");
   return [sub, o] { return sub->parsed() ? run_verify(*o) : -1; };
 }

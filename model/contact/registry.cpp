@@ -28,11 +28,26 @@ std::vector<std::string> law_names() {
 std::optional<AnyLaw> make_law(std::string_view name, TensileDamping tensile) { return find_law(name, tensile); }
 
 std::string_view law_name(const AnyLaw& law) {
-  return std::visit([](const auto& l) { return std::string_view(std::decay_t<decltype(l)>::name); }, law);
+  return std::visit(
+      [](const auto& l) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(l)>, PluginLaw>) return l.name();
+        else return std::string_view(std::decay_t<decltype(l)>::name);
+      },
+      law);
 }
 
 TangentialSpring tangential_spring(const AnyLaw& law) {
-  return std::visit([](const auto& l) { return std::decay_t<decltype(l)>::spring; }, law);
+  return std::visit(
+      [](const auto& l) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(l)>, PluginLaw>) return l.spring();
+        else return std::decay_t<decltype(l)>::spring;
+      },
+      law);
+}
+
+AnyLaw with_tensile(AnyLaw law, TensileDamping tensile) {
+  std::visit([&](auto& l) { l.tensile = tensile; }, law);
+  return law;
 }
 
 }  // namespace dem

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "contact/hertz_mindlin.hpp"
+#include "contact/plugin_law.hpp"
 
 namespace dem {
 
@@ -19,7 +20,7 @@ struct variant_of;
 template <class... L>
 struct variant_of<std::tuple<L...>> {
   static_assert((ContactLaw<L> && ...), "every registered law must satisfy ContactLaw");
-  using type = std::variant<L...>;
+  using type = std::variant<L..., PluginLaw>;  // and a law from a plug-in (plugin_law.hpp), never by name
 };
 using AnyLaw = variant_of<AllLaws>::type;
 
@@ -30,5 +31,7 @@ std::vector<std::string> law_names();
 std::optional<AnyLaw> make_law(std::string_view name, TensileDamping tensile = TensileDamping::keep);
 std::string_view law_name(const AnyLaw& law);
 TangentialSpring tangential_spring(const AnyLaw& law);
+// The same law with the tensile-damping option set (every law has one).
+AnyLaw with_tensile(AnyLaw law, TensileDamping tensile);
 
 }  // namespace dem

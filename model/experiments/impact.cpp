@@ -36,9 +36,9 @@ Material material_of(const ImpactBody& b, const char* name) {
   m.density = b.density;
   return m;
 }
-}  // namespace
 
-void validate(const ImpactSetup& s) {
+// Every check of validate() but the law's name.
+void validate_motion(const ImpactSetup& s) {
   check_body(s.body1, "impact.body1");
   if (!s.wall) check_body(s.body2, "impact.body2");
   if (!(s.restitution > 0.0 && s.restitution <= 1.0))
@@ -47,11 +47,6 @@ void validate(const ImpactSetup& s) {
   if (!(s.dt >= 0.0)) throw std::invalid_argument(bad("impact.dt", s.dt, "must be > 0 [s] (or absent for automatic)"));
   if (!(s.steps_per_contact >= 10.0))
     throw std::invalid_argument(bad("impact.steps_per_contact", s.steps_per_contact, "must be >= 10"));
-  if (!make_law(s.law)) {
-    std::string names;
-    for (const auto& n : law_names()) names += (names.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("impact.contact.law = \"" + s.law + "\" is not a registered law; allowed: " + names);
-  }
   if (s.wall) {
     if (!(s.body1.position.z() > s.body1.radius))
       throw std::invalid_argument(bad("impact.body1.position[2]", s.body1.position.z(),
@@ -68,12 +63,21 @@ void validate(const ImpactSetup& s) {
     }
   }
 }
+}  // namespace
+
+void validate(const ImpactSetup& s) {
+  validate_motion(s);
+  if (!make_law(s.law)) {
+    std::string names;
+    for (const auto& n : law_names()) names += (names.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("impact.contact.law = \"" + s.law + "\" is not a registered law; allowed: " + names);
+  }
+}
 
 namespace {
 // The two bodies (or the body and the plane z = 0) as a System, not yet initialised.
-void build(System& sys, const ImpactSetup& s) {
-  validate(s);
-  sys.law = *make_law(s.law, s.tensile);
+void build(System& sys, const ImpactSetup& s, const AnyLaw& law) {
+  sys.law = with_tensile(law, s.tensile);
   const int m1 = sys.materials.add(material_of(s.body1, "body1"));
   const int m2 = s.wall ? m1 : sys.materials.add(material_of(s.body2, "body2"));
   sys.materials.set_pair_material(m1, m2, {s.restitution, s.friction});
@@ -137,8 +141,9 @@ ImpactFrame frame_of(const System& sys, bool wall) {
 }  // namespace
 
 ImpactResult plan_impact(const ImpactSetup& s) {
+  validate(s);
   System sys;
-  build(sys, s);
+  build(sys, s, *make_law(s.law));
   return plan(sys, s);
 }
 
@@ -228,8 +233,14 @@ ImpactResult ImpactMeter::result() const {
 }
 
 ImpactResult run_impact(const ImpactSetup& s) {
+  validate(s);
+  return run_impact(s, *make_law(s.law));
+}
+
+ImpactResult run_impact(const ImpactSetup& s, const AnyLaw& law) {
+  validate_motion(s);
   System sys;
-  build(sys, s);
+  build(sys, s, law);
   ImpactResult r = plan(sys, s);
   sys.settings.dt = r.dt;
   sys.settings.skin = 0.5 * std::min(s.body1.radius, s.wall ? s.body1.radius : s.body2.radius);

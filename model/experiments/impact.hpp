@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "contact/contact_law.hpp"
+#include "contact/registry.hpp"
 #include "core/vec.hpp"
 
 namespace dem {
@@ -45,6 +45,9 @@ struct ImpactResult {
 // Throws std::invalid_argument with a message naming the offending key for invalid inputs.
 void validate(const ImpactSetup& s);
 ImpactResult run_impact(const ImpactSetup& s);
+// The same with the law given as an object (a plug-in's, say) instead of by the name in s.law;
+// s.tensile still sets its tensile-damping option.
+ImpactResult run_impact(const ImpactSetup& s, const AnyLaw& law);
 
 // The plan of an impact without running it: dt, the Rayleigh time and the Hertz closed forms filled in
 // (the fields run_impact fills before its first step). Throws as run_impact does.

@@ -62,10 +62,9 @@ std::vector<CaseResult> sliding_to_rolling(const AnyLaw& law) {
           check_rel("sliding_to_rolling/velocity", "v at rolling [m/s]", 5.0 * v0 / 7.0, v_roll, 1e-2)};
 }
 
-ImpactSetup elastic_impact(const AnyLaw& law, bool wall, double steps) {
+ImpactSetup elastic_impact(bool wall, double steps) {
   ImpactSetup s;
   s.wall = wall;
-  s.law = std::string(law_name(law));
   s.body1.radius = 0.01;
   s.body1.position = Vec3(0, 0, 0.0101);
   s.body1.velocity = Vec3(0.5, 0, -2.0);
@@ -84,7 +83,7 @@ ImpactSetup elastic_impact(const AnyLaw& law, bool wall, double steps) {
 std::vector<CaseResult> energy(const AnyLaw& law) {
   std::vector<CaseResult> out;
   for (bool wall : {false, true}) {
-    const ImpactResult r = run_impact(elastic_impact(law, wall, 200));
+    const ImpactResult r = run_impact(elastic_impact(wall, 200), law);
     out.push_back(check_rel(std::string("energy/elastic_frictionless/") + (wall ? "wall" : "spheres"),
                             "kinetic energy after [J] (before as expected)", r.energy_before_J, r.energy_after_J,
                             1e-4));
@@ -96,10 +95,10 @@ std::vector<CaseResult> convergence(const AnyLaw& law) {
   // |e_out - 1| for an elastic head-on wall impact at 25 ... 400 steps per contact; least-squares slope in log-log.
   std::vector<double> lx, ly;
   for (double steps : {25.0, 50.0, 100.0, 200.0, 400.0}) {
-    ImpactSetup s = elastic_impact(law, true, steps);
+    ImpactSetup s = elastic_impact(true, steps);
     s.body1.velocity = Vec3(0, 0, -2.0);
     s.body1.spin = Vec3::Zero();
-    const ImpactResult r = run_impact(s);
+    const ImpactResult r = run_impact(s, law);
     lx.push_back(std::log(r.dt));
     ly.push_back(std::log(std::abs(r.restitution_normal - 1.0)));
   }

@@ -70,15 +70,18 @@ int report_law(const AnyLaw& law, const std::string& law_name, const std::vector
   return failed;
 }
 
-int report_all_laws_markdown(const std::function<void(const std::string&)>& write) {
-  const auto names = law_names();
+int report_all_laws_markdown(const std::function<void(const std::string&)>& write, const std::vector<AnyLaw>& extra) {
+  std::vector<AnyLaw> laws;
+  for (const auto& n : law_names()) laws.push_back(*make_law(n));
+  laws.insert(laws.end(), extra.begin(), extra.end());
+  std::vector<std::string> names;
+  for (const AnyLaw& l : laws) names.emplace_back(law_name(l));
   std::vector<std::vector<std::pair<std::string, CaseResult>>> per_law;  // (group, result) per law
   std::vector<int> failed(names.size(), 0);
   for (std::size_t l = 0; l < names.size(); ++l) {
-    const auto law = make_law(names[l]);
     per_law.emplace_back();
     for (const Group& g : catalogue())
-      for (const CaseResult& r : g.run(*law)) {
+      for (const CaseResult& r : g.run(laws[l])) {
         per_law.back().emplace_back(g.name, r);
         failed[l] += !r.pass;
       }

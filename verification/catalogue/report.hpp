@@ -17,6 +17,7 @@ int report_law(const AnyLaw& law, const std::string& law_name, const std::vector
                ReportFormat format, const std::function<void(const std::string&)>& write);
 
 // The whole catalogue for every registered law in one Markdown table. Returns the number of failed cases.
-int report_all_laws_markdown(const std::function<void(const std::string&)>& write);
+// The whole catalogue, a column per registered law and then one per law of `extra` (plug-ins).
+int report_all_laws_markdown(const std::function<void(const std::string&)>& write, const std::vector<AnyLaw>& extra = {});
 
 }  // namespace dem::verification
