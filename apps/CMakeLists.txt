@@ -146,8 +146,8 @@ set_tests_properties(cli.configuration_reference_up_to_date PROPERTIES LABELS "v
 # The verification table in docs/ is the catalogue's own output (label docs: the sanitizer build,
 # whose round-off may differ in the last digits, does not run it).
 add_test(NAME docs.verification_table_up_to_date
-  COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -DDOC=${PROJECT_SOURCE_DIR}/docs/verification.md
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/verification_table_up_to_date.cmake)
+  COMMAND ${CMAKE_COMMAND} -DSHEARBOX=$<TARGET_FILE:shearbox> -DPLUGIN=$<TARGET_FILE:example_law>
+          -DDOC=${PROJECT_SOURCE_DIR}/docs/verification.md -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/verification_table_up_to_date.cmake)
 set_tests_properties(docs.verification_table_up_to_date PROPERTIES LABELS "docs;fast")
 
 # The ParaView output read back by VTK's own reader (python3-vtk9): binary appended zlib arrays,

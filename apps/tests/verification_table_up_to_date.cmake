@@ -1,6 +1,7 @@
 # The table between the VERIFICATION markers of docs/verification.md must be what
-# `shearbox verify --all-laws --markdown` prints (regenerate with bash scripts/verification_table.sh).
-execute_process(COMMAND ${SHEARBOX} verify --all-laws --markdown OUTPUT_VARIABLE generated RESULT_VARIABLE rc)
+# `shearbox verify --all-laws --markdown --plugin PLUGIN` prints (the registered laws and the example
+# plug-in; regenerate with bash scripts/verification_table.sh).
+execute_process(COMMAND ${SHEARBOX} verify --all-laws --markdown --plugin ${PLUGIN} OUTPUT_VARIABLE generated RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "verify --all-laws --markdown failed (a law fails a case):\n${generated}")
 endif()
