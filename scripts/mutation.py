@@ -42,13 +42,16 @@ def tracked_files():
 
 
 def sync_tree(src):
-    """Copy the tree to src, rewriting only files whose content differs (so make rebuilds little)."""
+    """Copy the tree to src, rewriting only files whose content differs (so make rebuilds little). The
+    copies get the time of the copy, not the original's: an older time than the objects built from the
+    previous content would hide the change from make."""
     for f in tracked_files():
         a, b = os.path.join(ROOT, f), os.path.join(src, f)
         if os.path.exists(b) and filecmp.cmp(a, b, shallow=False):
             continue
         os.makedirs(os.path.dirname(b), exist_ok=True)
-        shutil.copy2(a, b)
+        shutil.copyfile(a, b)
+        shutil.copymode(a, b)
 
 
 def write_atomic(path, text):
