@@ -68,6 +68,7 @@ TEST_CASE("the configuration's numbers come back bit for bit, E included (which 
   c.soil.young_modulus = 7.4880000000000013e6;  // E = 2 G (1 + nu) does not give these bits back from G
   c.settle_shear_modulus = 1.234567890123e6;
   c.extensions.rolling_resistance = 0.1 + 0.2;
+  c.extensions.wall_rolling_resistance = 0.7 / 3.0;
   c.law = "hertz_mindlin_incremental";
   c.tensile = dem::TensileDamping::clip;
   c.seed = 4000000000u;
@@ -75,6 +76,7 @@ TEST_CASE("the configuration's numbers come back bit for bit, E included (which 
   CHECK(std::memcmp(&d.soil.young_modulus, &c.soil.young_modulus, sizeof(double)) == 0);
   CHECK(d.settle_shear_modulus == c.settle_shear_modulus);
   CHECK(d.extensions.rolling_resistance == c.extensions.rolling_resistance);
+  CHECK(d.extensions.wall_rolling_resistance == c.extensions.wall_rolling_resistance);
   CHECK(d.law == c.law);
   CHECK(d.tensile == c.tensile);
   CHECK(d.seed == c.seed);

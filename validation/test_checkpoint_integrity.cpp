@@ -126,11 +126,14 @@ TEST_CASE("a saved sample keeps the rolling resistance it was made with", "[inte
   auto cfg = dem::io::read_series(dem::io::parse_toml(dir + "small.toml"));
   cfg.box.shear_distance = 2e-4;
   cfg.box.extensions.rolling_resistance = 0.3;
+  cfg.box.extensions.wall_rolling_resistance = 0.2;
   const dem::Sample sample = dem::prepare_sample(cfg.box);
   const std::string file = (std::filesystem::temp_directory_path() / "shearbox_rolling.sample").string();
   dem::io::save_sample(file, sample, dem::io::to_toml(cfg));
   const dem::Sample reloaded = dem::io::load_sample(file, nullptr);
-  CHECK(reloaded.system.settings.rolling_friction == 0.3);
+  const auto& mats = reloaded.system.materials;
+  CHECK(mats.pair(0, 0).mu_r == 0.3);       // soil-soil
+  CHECK(mats.wall_pair(0, 1).mu_r == 0.2);  // soil-steel
   const auto a = dem::run_shear_test(sample, cfg.box, 100.0), b = dem::run_shear_test(reloaded, cfg.box, 100.0);
   REQUIRE(a.records.size() == b.records.size());
   CHECK(validation::records_differing(a, b) == 0);

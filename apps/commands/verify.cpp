@@ -29,7 +29,7 @@ namespace {
 struct VerifyOptions {
   std::string law = std::string(dem::reference_law_name);
   std::vector<std::string> groups;
-  bool json = false, markdown = false, list_laws = false, list_groups = false, all_laws = false;
+  bool json = false, markdown = false, list_laws = false, list_groups = false, all_laws = false, describe_laws = false;
   std::string peer, expect, peer_dir, plugin;
   bool expectation = false;
 };
@@ -156,6 +156,17 @@ int run_verify(const VerifyOptions& o) {
     for (const auto& n : dem::law_names()) std::cout << n << "\n";
     return 0;
   }
+  if (o.describe_laws) {
+    for (const auto& law : dem::describe_laws()) {
+      std::cout << law.name << ": " << law.description << "\n";
+      for (const auto& part : law.parts) {
+        std::cout << "  " << part.role << ": " << part.name << " (history: " << part.history_doubles << " doubles)\n";
+        for (const auto& p : part.parameters)
+          std::cout << "    " << p.key << " [" << p.unit << "] in " << p.lo << " .. " << p.hi << ": " << p.meaning << "\n";
+      }
+    }
+    return 0;
+  }
   std::optional<dem::AnyLaw> plugin;
   if (!o.plugin.empty()) {
     if (!o.peer.empty()) {
@@ -210,6 +221,9 @@ Runner add_verify(CLI::App& app) {
   sub->add_flag("--all-laws", o->all_laws,
                 "With --markdown: one table of the whole catalogue, a column per registered law (docs/verification.md)");
   sub->add_flag("--list-laws", o->list_laws, "List the registered contact laws");
+  sub->add_flag("--describe-laws", o->describe_laws,
+                "List each registered law's parts (normal, damping, tangential, rolling), with the configuration "
+                "keys each reads");
   sub->add_flag("--list-groups", o->list_groups, "List the catalogue groups");
   sub->add_option("--peer", o->peer,
                   "Run the two-body groups (Chung & Ooi tests 1-8) in a peer code instead: liggghts or lammps "

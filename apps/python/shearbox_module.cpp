@@ -105,13 +105,13 @@ py::dict report_dict(const dem::SampleReport& r) {
 }
 
 // The sample-shaping keys that runner::TestRunner's cache of settled packings tells apart: it keys them
-// by seed, settling stiffness, contact radius, friction and rolling resistance, and forms the bonds per
+// by seed, settling stiffness, contact radius, friction and rolling resistance (particles and walls), and forms the bonds per
 // test. One Runner serves configurations that agree on every other sample key.
 bool told_apart(const std::string& key) {
   static const std::vector<std::string> keys{"particles.seed", "material.shear_modulus", "material.poisson_ratio",
                                              "protocol.settle_shear_modulus", "bonds.contact_radius_factor",
                                              "contact.friction_particle", "contact.friction_wall",
-                                             "extensions.rolling_resistance"};
+                                             "extensions.rolling_resistance", "extensions.wall_rolling_resistance"};
   return key.rfind("bonds.", 0) == 0 || std::find(keys.begin(), keys.end(), key) != keys.end();
 }
 

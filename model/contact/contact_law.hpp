@@ -1,10 +1,14 @@
 #pragma once
 // The contact-law concept. A law is a value type with a name, options, and
 //   ContactForce evaluate(const PairParams&, const ContactState&, ContactHistory&) const
+//   double stored_energy(const PairParams&, const ContactState&, const ContactHistory&) const
 // It sees only the kinematics of one contact (computed once per pair by the caller) and its own
 // history, so the same law serves sphere-sphere and sphere-wall contacts and can be checked in
-// isolation. Adding a law: write the type, add it to `AllLaws` in registry.hpp.
+// isolation. The laws of this project are composed of parts (composed_law.hpp); adding one: compose
+// it (or write the type), add it to `AllLaws` in registry.hpp (docs/add-a-contact-law.md).
 #include <concepts>
+#include <cstddef>
+#include <utility>
 #include <string_view>
 
 #include "core/vec.hpp"
@@ -26,21 +30,27 @@ struct ContactState {
   Vec3 n = Vec3::UnitZ();
   Vec3 vrel = Vec3::Zero();
   Vec3 vrel_damping = Vec3::Zero();
+  Vec3 wrel_damping = Vec3::Zero();  // spin of i minus spin of j (a wall: 0), predicted end-of-step
   double Rstar = 0.0;  // effective radius
   double mstar = 0.0;  // effective mass
   double dt = 0.0;
 };
 
 // Per-contact memory carried from step to step (and across neighbour-list rebuilds).
-// Its meaning is the law's: a tangential displacement or a tangential force.
+// Its meaning is the law's: a tangential displacement or a tangential force. A law's parts declare how
+// many doubles they keep (composed_law.hpp checks they fit); a part that needs more grows this struct,
+// the state codec (model/io/state_codec.cpp) and the plug-in ABI (law_abi.h) with it.
 struct ContactHistory {
   Vec3 tangential = Vec3::Zero();
+  static constexpr std::size_t capacity_doubles = 3;
 };
 
 // Result on body i (body j receives the opposite). normal: scalar along -n, positive = repulsive.
+// rolling: a moment on i besides the tangential force's (rolling resistance; j receives -rolling).
 struct ContactForce {
   double normal = 0.0;
   Vec3 tangential = Vec3::Zero();
+  Vec3 rolling = Vec3::Zero();
   Vec3 on_i(const Vec3& n) const { return tangential - normal * n; }
 };
 
@@ -59,6 +69,7 @@ concept ContactLaw = requires(const L law, const PairParams& p, const ContactSta
   { L::name } -> std::convertible_to<std::string_view>;
   { L::description } -> std::convertible_to<std::string_view>;
   { law.evaluate(p, s, h) } -> std::same_as<ContactForce>;
+  { law.stored_energy(p, s, std::as_const(h)) } -> std::convertible_to<double>;
   { law.tensile } -> std::convertible_to<TensileDamping>;
   { L::spring } -> std::convertible_to<TangentialSpring>;
 };

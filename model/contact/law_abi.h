@@ -8,7 +8,8 @@
 #ifndef SHEARBOX_LAW_ABI_H
 #define SHEARBOX_LAW_ABI_H
 
-#define SHEARBOX_LAW_ABI_VERSION 1
+/* 2: rolling resistance (mu_r, the relative spin, the rolling moment) and the stored energy. */
+#define SHEARBOX_LAW_ABI_VERSION 2
 
 #ifdef __cplusplus
 extern "C" {
@@ -19,6 +20,7 @@ typedef struct {
   double beta;         /* EDEM damping ratio ln e / sqrt(ln^2 e + pi^2) (<= 0) */
   double mu;           /* Coulomb friction coefficient */
   double restitution;  /* the coefficient of restitution e that beta came from */
+  double mu_r;         /* rolling-resistance coefficient (0 = none) */
 } shearbox_pair_params;
 
 typedef struct {
@@ -26,6 +28,7 @@ typedef struct {
   double n[3];            /* unit normal from i to j */
   double vrel[3];         /* contact-point velocity of i relative to j, half-step [m/s] */
   double vrel_damping[3]; /* the same from the predicted end-of-step velocities, for damping [m/s] */
+  double wrel_damping[3]; /* spin of i minus spin of j (a wall: 0), predicted end-of-step [rad/s] */
   double Rstar, mstar;    /* effective radius [m] and mass [kg] */
   double dt;              /* time step [s] */
 } shearbox_contact_state;
@@ -37,6 +40,7 @@ typedef struct {
 typedef struct {
   double normal;        /* along -n on body i, > 0 repulsive [N] */
   double tangential[3]; /* on body i [N] */
+  double rolling[3];    /* a moment on body i besides the tangential force's (j receives the opposite) [N m] */
 } shearbox_force;
 
 /* Which closed form the law-specific catalogue cases hold the law to (model/contact/contact_law.hpp). */
@@ -51,6 +55,9 @@ typedef struct {
    * normal force at zero (the catalogue's clipped-damping cases ask for it). */
   void (*evaluate)(const shearbox_pair_params* p, const shearbox_contact_state* s, shearbox_history* h,
                    int clip_tensile, shearbox_force* f);
+  /* Elastic energy the contact stores (normal and tangential springs) [J], for the energy audit; reads
+   * s->overlap and s->Rstar only. */
+  double (*stored_energy)(const shearbox_pair_params* p, const shearbox_contact_state* s, const shearbox_history* h);
 } shearbox_law;
 
 typedef const shearbox_law* (*shearbox_contact_law_fn)(void);

@@ -17,7 +17,27 @@ std::optional<AnyLaw> find_law(std::string_view name, TensileDamping tensile) {
     return find_law<I + 1>(name, tensile);
   }
 }
+template <class Part>
+PartDescription describe_part(std::string_view role) {
+  return {role, Part::name, Part::history_doubles,
+          std::vector<PartParameter>(Part::parameters.begin(), Part::parameters.end())};
+}
 }  // namespace
+
+std::vector<LawDescription> describe_laws() {
+  std::vector<LawDescription> out;
+  std::apply(
+      [&](auto... law) {
+        (out.push_back({decltype(law)::name, decltype(law)::description,
+                        {describe_part<typename decltype(law)::normal_part>("normal"),
+                         describe_part<typename decltype(law)::damping_part>("damping"),
+                         describe_part<typename decltype(law)::tangential_part>("tangential"),
+                         describe_part<typename decltype(law)::rolling_part>("rolling")}}),
+         ...);
+      },
+      AllLaws{});
+  return out;
+}
 
 std::vector<std::string> law_names() {
   std::vector<std::string> out;

@@ -34,4 +34,17 @@ TangentialSpring tangential_spring(const AnyLaw& law);
 // The same law with the tensile-damping option set (every law has one).
 AnyLaw with_tensile(AnyLaw law, TensileDamping tensile);
 
+// What a registered law is composed of (composed_law.hpp): its parts in the order normal, damping,
+// tangential, rolling, each with its name, history size and the configuration keys it reads.
+struct PartDescription {
+  std::string_view role, name;
+  std::size_t history_doubles;
+  std::vector<PartParameter> parameters;
+};
+struct LawDescription {
+  std::string_view name, description;
+  std::vector<PartDescription> parts;
+};
+std::vector<LawDescription> describe_laws();
+
 }  // namespace dem

@@ -136,6 +136,8 @@ void validate(const ShearBoxConfig& c) {
                                     "must be >= 0 and below protocol.shear_distance [m]"));
   if (!(e.rolling_resistance >= 0.0 && e.rolling_resistance <= 1.0))
     throw std::invalid_argument(bad("extensions.rolling_resistance", e.rolling_resistance, "must be in [0, 1]"));
+  if (!(e.wall_rolling_resistance >= 0.0 && e.wall_rolling_resistance <= 1.0))
+    throw std::invalid_argument(bad("extensions.wall_rolling_resistance", e.wall_rolling_resistance, "must be in [0, 1]"));
   if (!(e.box_friction >= 0.0 && e.box_friction <= 1.0))
     throw std::invalid_argument(bad("extensions.box_friction", e.box_friction, "must be in [0, 1]"));
   if (!(c.fill_porosity > 0.2 && c.fill_porosity < 0.9))
@@ -253,8 +255,11 @@ Sample prepare(const ShearBoxConfig& c, const Packing* given, const std::atomic<
   const int steel = s.materials.add(wall_material(settle_soil));
   const bool frictionless = !given && c.preparation == "frictionless_deposition";
   auto set_friction = [&](bool on) {
-    s.materials.set_pair_material(soil, soil, {c.restitution, on ? c.friction_particle : 0.0});
-    s.materials.set_pair_material(soil, steel, {c.restitution, on ? c.friction_wall : 0.0});
+    // Rolling resistance acts from the fill on, whether friction does or not.
+    s.materials.set_pair_material(soil, soil,
+                                  {c.restitution, on ? c.friction_particle : 0.0, c.extensions.rolling_resistance});
+    s.materials.set_pair_material(soil, steel,
+                                  {c.restitution, on ? c.friction_wall : 0.0, c.extensions.wall_rolling_resistance});
   };
   set_friction(!frictionless);
 
@@ -316,7 +321,6 @@ Sample prepare(const ShearBoxConfig& c, const Packing* given, const std::atomic<
   s.settings.dt = c.dt;
   s.settings.gravity = Vec3(0, 0, -9.81);
   s.settings.skin = 0.25 * c.radius_min;
-  s.settings.rolling_friction = c.extensions.rolling_resistance;
   s.settings.max_overlap_fraction = c.max_overlap_fraction;
   s.initialise();
 

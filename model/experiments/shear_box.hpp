@@ -72,12 +72,13 @@ struct ShearBoxConfig {
   double shear_distance = 8e-3;     // [m]
   double record_interval = 0.01;    // [s]
   bool disk_moves_with_ring = true;
-  // Extensions beyond the paper's model (docs/diagnosis.md), each off at 0. rolling_resistance acts in the
-  // contacts from the fill on; the other three act on what the instruments record (load_train.hpp).
+  // Extensions beyond the paper's model (docs/diagnosis.md), each off at 0. rolling_resistance and
+  // wall_rolling_resistance act in the contacts from the fill on; the other three act on what the instruments record (load_train.hpp).
   struct Extensions {
     double machine_compliance = 0.0;  // [N/m] stiffness k of the shear load train (0 = rigid)
     double seating_offset = 0.0;      // [m] slack d0 before the ring engages
-    double rolling_resistance = 0.0;  // [-] mu_r between particles (Ai et al. 2011 type A; System::Settings)
+    double rolling_resistance = 0.0;  // [-] mu_r between particles (Ai et al. 2011 type A; contact/parts/rolling.hpp)
+    double wall_rolling_resistance = 0.0;  // [-] mu_r between a particle and the rig's walls
     double box_friction = 0.0;        // [-] ring-on-ring friction: mu_b x the normal load once the ring moves
   } extensions;
 };

@@ -27,6 +27,7 @@ namespace {
   const double ri = p.radius[i] - half, rj = p.radius[j] - half;
   s.vrel = (p.v[i] + p.w[i].cross(ri * s.n)) - (p.v[j] - p.w[j].cross(rj * s.n));
   s.vrel_damping = (vp[i] + wp[i].cross(ri * s.n)) - (vp[j] - wp[j].cross(rj * s.n));
+  s.wrel_damping = wp[i] - wp[j];
   s.Rstar = 1.0 / (1.0 / p.radius[i] + 1.0 / p.radius[j]);
   s.mstar = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
   s.dt = dt;
@@ -139,7 +140,7 @@ template <class Law>
 void System::sphere_contacts(const Law& law) {
   const auto& pairs = neighbours_.pairs();
   const std::size_t np = pairs.size();
-  const double dt = settings.dt, rolling_friction = settings.rolling_friction;
+  const double dt = settings.dt;
   const Particles& p = particles;
 #pragma omp parallel for schedule(static) if (parallel_worthwhile(np))
   for (std::size_t k = 0; k < np; ++k) {
@@ -159,17 +160,8 @@ void System::sphere_contacts(const Law& law) {
     const double half = 0.5 * s.overlap;
     touching_[k] = 1;
     pair_f_[k] = c.on_i(s.n);
-    pair_ti_[k] = ((p.radius[i] - half) * s.n).cross(c.tangential);
-    pair_tj_[k] = ((p.radius[j] - half) * s.n).cross(c.tangential);
-    if (rolling_friction > 0.0 && c.normal > 0.0) {
-      const Vec3 wr = w_pred_[i] - w_pred_[j], roll = wr - wr.dot(s.n) * s.n;
-      const double speed = roll.norm();
-      if (speed > 0.0) {
-        const Vec3 m = (-rolling_friction * s.Rstar * c.normal / speed) * roll;
-        pair_ti_[k] += m;
-        pair_tj_[k] -= m;
-      }
-    }
+    pair_ti_[k] = ((p.radius[i] - half) * s.n).cross(c.tangential) + c.rolling;
+    pair_tj_[k] = ((p.radius[j] - half) * s.n).cross(c.tangential) - c.rolling;
   }
 }
 
@@ -216,6 +208,7 @@ void System::wall_contacts(const Law& law) {
       s.n = t.n;
       s.vrel = p.v[i] + p.w[i].cross(lever * t.n) - walls[w].velocity;
       s.vrel_damping = v_pred_[i] + w_pred_[i].cross(lever * t.n) - walls[w].velocity;
+      s.wrel_damping = w_pred_[i];  // walls translate only
       s.Rstar = p.radius[i];
       s.mstar = p.mass[i];
       s.dt = dt;
@@ -224,7 +217,7 @@ void System::wall_contacts(const Law& law) {
       wall_touching_[slot] = 1;
       wall_f_[slot] = f;
       p.f[i] += f;
-      p.t[i] += (lever * t.n).cross(c.tangential);
+      p.t[i] += (lever * t.n).cross(c.tangential) + c.rolling;
     }
   }
 }
@@ -415,24 +408,33 @@ double System::potential_energy() const {
 }
 
 double System::elastic_energy() const {
-  const Particles& p = particles;
-  double e = bonds.total_energy();
-  const auto& pairs = neighbours_.pairs();
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    if (!touching_[k]) continue;
-    const auto [i, j] = pairs[k];
-    const double overlap = p.radius[i] + p.radius[j] - (p.x[j] - p.x[i]).norm();
-    if (overlap > 0.0)
-      e += hertz::normal_energy(materials.pair(p.material[i], p.material[j]).Estar,
-                               p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]), overlap);
-  }
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-      WallTouch t;
-      if (wall_touching_[i * walls.size() + w] && touch(walls[w], p.x[i], p.radius[i], t))
-        e += hertz::normal_energy(materials.wall_pair(p.material[i], walls[w].material).Estar, p.radius[i], t.overlap);
-    }
-  return e;
+  // Each contact's stored energy as its law reports it (normal and tangential springs), plus the bonds'.
+  return std::visit(
+      [&](const auto& law) {
+        const Particles& p = particles;
+        double e = bonds.total_energy();
+        const auto& pairs = neighbours_.pairs();
+        for (std::size_t k = 0; k < pairs.size(); ++k) {
+          if (!touching_[k]) continue;
+          const auto [i, j] = pairs[k];
+          ContactState s;
+          s.overlap = p.radius[i] + p.radius[j] - (p.x[j] - p.x[i]).norm();
+          s.Rstar = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+          if (s.overlap > 0.0) e += law.stored_energy(materials.pair(p.material[i], p.material[j]), s, history_[k]);
+        }
+        for (std::size_t i = 0; i < p.size(); ++i)
+          for (std::size_t w = 0; w < walls.size(); ++w) {
+            const std::size_t slot = i * walls.size() + w;
+            WallTouch t;
+            if (!wall_touching_[slot] || !touch(walls[w], p.x[i], p.radius[i], t)) continue;
+            ContactState s;
+            s.overlap = t.overlap;
+            s.Rstar = p.radius[i];
+            e += law.stored_energy(materials.wall_pair(p.material[i], walls[w].material), s, wall_history_[slot]);
+          }
+        return e;
+      },
+      law);
 }
 
 double System::max_overlap_ratio() const {

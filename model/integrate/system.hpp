@@ -33,10 +33,6 @@ struct Settings {
   Vec3 gravity = Vec3::Zero();    // [m/s^2]
   double viscous_damping = 0.0;   // background damping rate c [1/s]: F -= c m v, T -= c I w (off by default)
   bool particle_contacts = true;  // Hertz-Mindlin between particles (tests of bonds alone switch it off)
-  // Rolling resistance between particles, Ai et al. (2011) type A (constant directional torque, the
-  // model of EDEM, whose code the paper used): M_i = -mu_r R* F_n w_r / |w_r|, M_j = -M_i, with w_r the
-  // relative spin w_i - w_j without its twisting part along n. 0 = off (the paper's model).
-  double rolling_friction = 0.0;
   // Two wall contacts of one sphere whose normals are closer than this angle are one physical contact
   // seen by two primitives (a seam or shared edge); only the deeper is kept. 0 disables the merge.
   double wall_merge_angle_deg = 30.0;
@@ -49,11 +45,12 @@ struct Settings {
   // stop at min(1, this) x the radius: a centre through a wall.
   std::uint64_t guard_interval = 100;
   double max_overlap_fraction = 2.0;
-  // Energy audit: the run stops when the energy (kinetic + gravity and constant-load potential +
-  // Hertz normal and bond strain energy) exceeds its value at the first check plus the work the walls
-  // and prescribed particles did on the free particles by more than this fraction of the energy scale
-  // (largest kinetic + elastic energy seen, plus the absolute wall work). Contacts and friction only
-  // dissipate, so a gain means an unstable integration (dt too large) or a bug. 0 disables it.
+  // Energy audit: the run stops when the energy (kinetic + gravity and constant-load potential + the
+  // contacts' stored energy as the law reports it + bond strain energy) exceeds its value at the first
+  // check plus the work the walls and prescribed particles did on the free particles by more than this
+  // fraction of the energy scale (largest kinetic + elastic energy seen, plus the absolute wall work).
+  // Contacts and friction only dissipate, so a gain means an unstable integration (dt too large) or a
+  // bug. 0 disables it.
   double max_energy_gain = 0.25;
 };
 
@@ -105,7 +102,8 @@ class System {
   double kinetic_energy() const;  // translational + rotational [J]
   // -sum m g.x - sum f_ext.x (gravity and the constant external loads as potentials) [J]
   double potential_energy() const;
-  // Hertz normal strain energy of the touching contacts (8/15 E* sqrt(R*) delta^5/2) + bond strain energy [J]
+  // Energy stored by the touching contacts, as the law reports it (ContactLaw::stored_energy: for the
+  // Hertz-Mindlin laws 8/15 E* sqrt(R*) delta^5/2 and the tangential spring's) + bond strain energy [J]
   double elastic_energy() const;
   // Work done on the free particles by the walls and by particles with prescribed motion since
   // initialise: sum over steps of -F . v dt, F the contact load on the driver [J]

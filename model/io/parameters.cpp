@@ -218,6 +218,9 @@ std::vector<Parameter> make_table() {
   t.push_back(number("extensions", "rolling_resistance", "-", fraction, S,
                      "mu_r, rolling-resistance torque between particles from the fill on (Ai et al. 2011 type A)",
                      [](auto& c) -> auto& { return c.box.extensions.rolling_resistance; }));
+  t.push_back(number("extensions", "wall_rolling_resistance", "-", fraction, S,
+                     "mu_r, the same torque between a particle and the rig's walls (rings, disk, base)",
+                     [](auto& c) -> auto& { return c.box.extensions.wall_rolling_resistance; }));
   t.push_back(number("extensions", "box_friction", "-", fraction, T,
                      "ring-on-ring friction: recorded force = ring's + mu_b x normal load once moving",
                      [](auto& c) -> auto& { return c.box.extensions.box_friction; }));

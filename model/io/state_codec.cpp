@@ -22,7 +22,8 @@ constexpr char test_magic[] = "SHEARBOX-TEST\0\0";  // same length as the sample
 // and the rolling-resistance setting (a reloaded sample had lost it).
 // 4: the sample report and the bond breaks field by field (no padding bytes in the file), the report
 // with the porosity in the rings and the settling after friction is restored.
-constexpr std::uint32_t version = 4;
+// 5: rolling resistance is the pair materials' (sphere-sphere and sphere-wall), not a setting.
+constexpr std::uint32_t version = 5;
 
 std::uint32_t crc32_of(const char* data, std::size_t n) {
   uLong crc = crc32(0L, Z_NULL, 0);
@@ -168,7 +169,6 @@ struct StateCodec {
     w.pod(s.settings.max_overlap_fraction);
     w.pod(s.settings.allow_large_dt);
     w.pod(s.settings.max_energy_gain);
-    w.pod(s.settings.rolling_friction);
     w.pod(s.time);
     w.pod(s.steps);
     w.str(std::string(law_name(s.law)));
@@ -242,7 +242,6 @@ struct StateCodec {
     s.settings.max_overlap_fraction = r.pod<double>();
     s.settings.allow_large_dt = r.pod<bool>();
     s.settings.max_energy_gain = r.pod<double>();
-    s.settings.rolling_friction = r.pod<double>();
     s.time = r.pod<double>();
     s.steps = r.pod<std::uint64_t>();
     const std::string law = r.str();
@@ -320,8 +319,8 @@ struct StateCodec {
 
 // The configuration of a shear box, field by field and bit for bit (a text round trip would not keep
 // E, which the TOML gives through G). A field added to ShearBoxConfig changes its size: add it here.
-static_assert(sizeof(ShearBoxConfig) == 544 && sizeof(Material) == 56 && sizeof(BondParams) == 48 &&
-                  sizeof(ShearBoxConfig::Extensions) == 32,
+static_assert(sizeof(ShearBoxConfig) == 552 && sizeof(Material) == 56 && sizeof(BondParams) == 48 &&
+                  sizeof(ShearBoxConfig::Extensions) == 40,
               "ShearBoxConfig changed: encode and decode the new field in encode_config and decode_config");
 namespace {
 template <class F>
@@ -335,7 +334,8 @@ void each_number(ShearBoxConfig& c, F&& f) {  // every double of the configurati
                     &c.settle_shear_modulus, &c.max_overlap_fraction, &c.disk_mass, &c.load_ramp_time,
                     &c.load_hold_time, &c.shear_speed, &c.shear_distance, &c.record_interval,
                     &c.extensions.machine_compliance, &c.extensions.seating_offset,
-                    &c.extensions.rolling_resistance, &c.extensions.box_friction})
+                    &c.extensions.rolling_resistance, &c.extensions.box_friction,
+                    &c.extensions.wall_rolling_resistance})
     f(*v);
 }
 }  // namespace

@@ -29,8 +29,8 @@ double rayleigh_time(const Material& m, double radius) {
   return pi * radius * std::sqrt(m.density / m.shear_modulus()) / (0.1631 * m.poisson_ratio + 0.8766);
 }
 
-PairParams PairParams::make(double Estar, double Gstar, double beta, double mu, double restitution) {
-  return {Estar, Gstar, beta, mu, restitution, std::sqrt(2.0 * Estar), std::sqrt(8.0 * Gstar)};
+PairParams PairParams::make(double Estar, double Gstar, double beta, double mu, double restitution, double mu_r) {
+  return {Estar, Gstar, beta, mu, restitution, mu_r, std::sqrt(2.0 * Estar), std::sqrt(8.0 * Gstar)};
 }
 
 int MaterialTable::add(const Material& m) {
@@ -60,9 +60,11 @@ void MaterialTable::finalise() {
       const PairMaterial& in = pair_materials_[a * n_ + b];
       const double beta = damping_ratio(in.restitution);
       pairs_[a * n_ + b] = PairParams::make(mixed_young(materials_[a], materials_[b]),
-                                            mixed_shear(materials_[a], materials_[b]), beta, in.friction, in.restitution);
+                                            mixed_shear(materials_[a], materials_[b]), beta, in.friction, in.restitution,
+                                            in.rolling_friction);
       wall_pairs_[a * n_ + b] =
-          PairParams::make(wall_young(materials_[a]), wall_shear(materials_[a]), beta, in.friction, in.restitution);
+          PairParams::make(wall_young(materials_[a]), wall_shear(materials_[a]), beta, in.friction, in.restitution,
+                           in.rolling_friction);
     }
 }
 

@@ -18,7 +18,7 @@ struct Material {
 struct PairMaterial {
   double restitution = 0.5;  // e in (0, 1]
   double friction = 0.5;     // Coulomb coefficient mu_s >= 0
-  double rolling_friction = 0.0;  // reserved for the rolling-resistance extension (0 = off)
+  double rolling_friction = 0.0;  // mu_r >= 0 of a law's rolling part (0 = off, the paper's model)
 };
 
 // Everything a contact law needs about a material pair, mixed once.
@@ -28,9 +28,10 @@ struct PairParams {
   double beta = 0.0;   // EDEM damping ratio ln e / sqrt(ln^2 e + pi^2), <= 0
   double mu = 0.0;     // Coulomb coefficient
   double restitution = 1.0;
+  double mu_r = 0.0;   // rolling-resistance coefficient (contact/parts/rolling.hpp)
   // sqrt(2 E*) and sqrt(8 G*), so that the law needs one square root for sqrt(S m*) (see hertz_mindlin.hpp).
   double sqrt_2Estar = 0.0, sqrt_8Gstar = 0.0;
-  static PairParams make(double Estar, double Gstar, double beta, double mu, double restitution);
+  static PairParams make(double Estar, double Gstar, double beta, double mu, double restitution, double mu_r);
 };
 
 // 1/E* = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j

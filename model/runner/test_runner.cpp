@@ -32,7 +32,8 @@ std::string settle_key(const ShearBoxConfig& c) {
   const double settle_E = c.settle_shear_modulus > 0.0 ? 2.0 * c.settle_shear_modulus * (1.0 + c.soil.poisson_ratio)
                                                         : c.soil.young_modulus;
   o << c.seed << '|' << settle_E << '|' << c.soil.poisson_ratio << '|' << c.contact_radius_factor << '|'
-    << c.friction_particle << '|' << c.friction_wall << '|' << c.extensions.rolling_resistance;
+    << c.friction_particle << '|' << c.friction_wall << '|' << c.extensions.rolling_resistance << '|'
+    << c.extensions.wall_rolling_resistance;
   return o.str();
 }
 }  // namespace

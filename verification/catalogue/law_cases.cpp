@@ -142,6 +142,40 @@ std::vector<CaseResult> coulomb(const AnyLaw& law) {
   return out;
 }
 
+// The energy the law says a contact stores (ContactLaw::stored_energy, which the energy audit adds up)
+// equals the work done on the contact along a reversible path: elastic (beta = 0) and sticking, the
+// overlap loaded from 0 to d at zero tangential displacement, then, at fixed d, the displacement pushed
+// from 0 to X. The work is the trapezoid sum of the law's own forces, so an energy that does not belong
+// to the law's forces (a missing tangential term, a wrong factor) fails whatever the law.
+std::vector<CaseResult> stored_energy(const AnyLaw& law) {
+  Contact c;
+  const double d = 2.0e-5, vt = 0.01;
+  const int n = 4000, m = 100;
+  auto evaluate = [&] { return std::visit([&](const auto& l) { return l.evaluate(c.p, c.s, c.h); }, law); };
+  auto energy = [&] { return std::visit([&](const auto& l) { return l.stored_energy(c.p, c.s, c.h); }, law); };
+  c.s.vrel = c.s.vrel_damping = Vec3::Zero();
+  double normal_work = 0.0, before = 0.0;
+  for (int k = 1; k <= n; ++k) {
+    c.s.overlap = d * k / n;
+    const double fn = evaluate().normal;
+    normal_work += 0.5 * (before + fn) * (d / n);
+    before = fn;
+  }
+  const double normal_energy = energy();
+  double tangential_work = 0.0, ft_before = 0.0;
+  c.s.vrel = c.s.vrel_damping = Vec3(vt, 0, 0);
+  for (int k = 1; k <= m; ++k) {
+    const double ft = evaluate().tangential.x();  // on i, which moves by +vt dt against j
+    tangential_work -= 0.5 * (ft_before + ft) * vt * c.s.dt;
+    ft_before = ft;
+  }
+  const double total = energy();
+  return {check_rel("stored_energy/normal", "stored energy / work of Fn from 0 to d [-]", 1.0,
+                    normal_energy / normal_work, 1e-6),
+          check_rel("stored_energy/tangential", "(stored energy - normal part) / work of Ft at fixed d [-]", 1.0,
+                    (total - normal_energy) / tangential_work, 1e-9)};
+}
+
 }  // namespace
 
 std::vector<Group> law_groups() {
@@ -153,6 +187,8 @@ std::vector<Group> law_groups() {
        turning_pair},
       {"coulomb", "Coulomb cap on the elastic normal force whatever the damping; elastic unloading after sliding",
        coulomb},
+      {"stored_energy", "the energy the law reports stored equals the work of its own forces on a reversible path",
+       stored_energy},
   };
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 
 #include <nlohmann/json.hpp>
 
@@ -22,6 +23,23 @@ const char* kind_name(Tolerance k) {
   }
   return "?";
 }
+// A group's cases; a group that stops (a guard of the simulation, or any other error) reports one failed
+// case "<group>/stopped" with the message, and the groups after it still run.
+std::vector<CaseResult> run_group(const Group& g, const AnyLaw& law) {
+  try {
+    return g.run(law);
+  } catch (const std::exception& e) {
+    CaseResult r;
+    r.name = g.name + "/stopped";
+    r.quantity = std::string("the group ran to its end (stopped: ") + e.what() + ")";
+    r.expected = 1.0;
+    r.measured = 0.0;
+    r.kind = Tolerance::absolute;
+    r.error = 1.0;
+    r.pass = false;
+    return {r};
+  }
+}
 std::string escaped(const std::string& text) {
   std::string q;
   for (char c : text) q += (c == '|') ? std::string("\\|") : std::string(1, c);
@@ -40,7 +58,7 @@ int report_law(const AnyLaw& law, const std::string& law_name, const std::vector
                     "tolerance", "kind", "pass"));
   for (const Group& g : catalogue()) {
     if (!groups.empty() && std::find(groups.begin(), groups.end(), g.name) == groups.end()) continue;
-    for (const CaseResult& r : g.run(law)) {
+    for (const CaseResult& r : run_group(g, law)) {
       ++total;
       failed += !r.pass;
       if (format == ReportFormat::json) {
@@ -60,6 +78,7 @@ int report_law(const AnyLaw& law, const std::string& law_name, const std::vector
         write(formatted("%-44s %-46s %13.6g %13.6g %10.3g %10.3g %-8s %s\n", r.name.c_str(),
                         r.quantity.substr(0, 46).c_str(), r.expected, r.measured, r.error, r.tolerance, kind_name(r.kind),
                         r.pass ? "yes" : "NO"));
+        if (r.name == g.name + "/stopped") write("  " + r.quantity + "\n");
       }
     }
   }
@@ -81,7 +100,7 @@ int report_all_laws_markdown(const std::function<void(const std::string&)>& writ
   for (std::size_t l = 0; l < names.size(); ++l) {
     per_law.emplace_back();
     for (const Group& g : catalogue())
-      for (const CaseResult& r : g.run(laws[l])) {
+      for (const CaseResult& r : run_group(g, laws[l])) {
         per_law.back().emplace_back(g.name, r);
         failed[l] += !r.pass;
       }

@@ -140,30 +140,52 @@ System pair_system(const AnyLaw& law, bool swapped, const Mat3& Q) {
   return s;
 }
 
-// Rolling resistance (Ai et al. 2011 type A, System::settings.rolling_friction): two equal free spheres
-// pressed together and spinning in opposite senses about y roll on each other without slip (their
-// contact points move together, as in Chung & Ooi test 7), so only the rolling moments act:
-// M_i = -mu_r R* Fn w_r/|w_r| on i and -M_i on j (w_r = w_i - w_j), with Fn the Hertz force.
+// Rolling resistance (Ai et al. 2011 type A, the law's rolling part, mu_r of the pair material): two
+// equal free spheres pressed together and spinning in opposite senses about y roll on each other without
+// slip (their contact points move together, as in Chung & Ooi test 7), so only the rolling moments act:
+// M_i = -mu_r R* Fn w_r/|w_r| on i and -M_i on j, with Fn the Hertz force and w_r = w_i - w_j without its
+// twist along n. The spheres also twist against each other about n (z), which the model leaves alone.
+// At a wall: a sphere spinning about y on a frictionless plane gets -mu_r R Fn along y (R* = R).
 std::vector<CaseResult> rolling_resistance(const AnyLaw& law) {
-  System s;
-  s.law = law;
-  const int m = s.materials.add({"a", 7.0e10, 0.3, 2700.0});
-  s.materials.set_pair_material(m, m, {0.5, 0.5});
-  const double r = 0.01, overlap = 2.0e-6, mu_r = 0.1, w = 30.0;
-  s.particles.add(Vec3(0, 0, 0), r, 2700.0, m, Vec3::Zero(), Vec3(0, w, 0));
-  s.particles.add(Vec3(0, 0, 2 * r - overlap), r, 2700.0, m, Vec3::Zero(), Vec3(0, -w, 0));
-  s.settings.dt = 1e-8;
-  s.settings.rolling_friction = mu_r;
-  s.initialise();
-  const PairParams& p = s.materials.pair(m, m);
-  const double Rstar = 0.5 * r;
-  const double d = 2 * r - (s.particles.x[1] - s.particles.x[0]).norm();  // the overlap as stored (round-off)
-  const double moment = mu_r * Rstar * 4.0 / 3.0 * p.Estar * std::sqrt(Rstar) * std::pow(d, 1.5);
-  const Vec3 ti = s.particles.t[0], tj = s.particles.t[1];
-  return {check_rel("rolling_resistance/moment_on_i", "-M_i . y / (mu_r R* Fn) [-]", 1.0, -ti.y() / moment, 1e-12),
-          check_rel("rolling_resistance/moment_on_j", "M_j . y / (mu_r R* Fn) [-]", 1.0, tj.y() / moment, 1e-12),
-          check_abs("rolling_resistance/no_tangential_force", "|Ft on i| / Fn [-]", 0.0,
-                    std::hypot(s.particles.f[0].x(), s.particles.f[0].y()) / (moment / (mu_r * Rstar)), 1e-12)};
+  std::vector<CaseResult> out;
+  const double r = 0.01, overlap = 2.0e-6, mu_r = 0.1, w = 30.0, twist = 20.0;
+  {
+    System s;
+    s.law = law;
+    const int m = s.materials.add({"a", 7.0e10, 0.3, 2700.0});
+    s.materials.set_pair_material(m, m, {0.5, 0.5, mu_r});
+    s.particles.add(Vec3(0, 0, 0), r, 2700.0, m, Vec3::Zero(), Vec3(0, w, twist));
+    s.particles.add(Vec3(0, 0, 2 * r - overlap), r, 2700.0, m, Vec3::Zero(), Vec3(0, -w, -twist));
+    s.settings.dt = 1e-8;
+    s.initialise();
+    const PairParams& p = s.materials.pair(m, m);
+    const double Rstar = 0.5 * r;
+    const double d = 2 * r - (s.particles.x[1] - s.particles.x[0]).norm();  // the overlap as stored (round-off)
+    const double moment = mu_r * Rstar * 4.0 / 3.0 * p.Estar * std::sqrt(Rstar) * std::pow(d, 1.5);
+    const Vec3 ti = s.particles.t[0], tj = s.particles.t[1];
+    out.push_back(check_rel("rolling_resistance/moment_on_i", "-M_i . y / (mu_r R* Fn) [-]", 1.0, -ti.y() / moment, 1e-12));
+    out.push_back(check_rel("rolling_resistance/moment_on_j", "M_j . y / (mu_r R* Fn) [-]", 1.0, tj.y() / moment, 1e-12));
+    out.push_back(check_abs("rolling_resistance/twist_not_resisted", "|M_i . n| / (mu_r R* Fn) [-]", 0.0,
+                            std::abs(ti.z()) / moment, 1e-12));
+    out.push_back(check_abs("rolling_resistance/no_tangential_force", "|Ft on i| / Fn [-]", 0.0,
+                            std::hypot(s.particles.f[0].x(), s.particles.f[0].y()) / (moment / (mu_r * Rstar)), 1e-12));
+  }
+  {
+    System s;
+    s.law = law;
+    const int m = s.materials.add({"a", 7.0e10, 0.3, 2700.0});
+    s.materials.set_pair_material(m, m, {0.5, 0.0, mu_r});
+    s.particles.add(Vec3(0, 0, r - overlap), r, 2700.0, m, Vec3::Zero(), Vec3(0, w, 0));
+    s.walls.push_back(make_plane("floor", Vec3::Zero(), Vec3::UnitZ(), m));
+    s.settings.dt = 1e-8;
+    s.initialise();
+    const PairParams& p = s.materials.wall_pair(m, m);
+    const double d = r - s.particles.x[0].z();
+    const double moment = mu_r * r * 4.0 / 3.0 * p.Estar * std::sqrt(r) * std::pow(d, 1.5);
+    out.push_back(check_rel("rolling_resistance/wall_moment", "-M . y / (mu_r R Fn) on a plane [-]", 1.0,
+                            -s.particles.t[0].y() / moment, 1e-12));
+  }
+  return out;
 }
 
 std::vector<CaseResult> symmetry(const AnyLaw& law) {
@@ -254,7 +276,9 @@ std::vector<Group> system_groups() {
       {"frame_independence", "a rigid rotation of the set-up rotates the forces and changes nothing else",
        frame_independence},
       {"wall_limit", "a wall equals a huge, rigid, heavy sphere", wall_limit},
-      {"rolling_resistance", "counter-rolling spheres: rolling moments mu_r R* Fn, equal and opposite", rolling_resistance},
+      {"rolling_resistance", "counter-rolling spheres: rolling moments mu_r R* Fn, equal and opposite, twist free; "
+                             "and at a wall",
+       rolling_resistance},
   };
 }
 

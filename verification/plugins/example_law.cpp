@@ -5,6 +5,8 @@
 //   Ft  = -St xi - 2 sqrt(5/6) beta sqrt(St m*) vt,                    St = 8 G* sqrt(R* dn)
 //   |Ft| <= mu Fn_elastic; xi (the history) is the tangential displacement since first touch, turned into
 //   the current tangent plane each step and reset to -Ft/St while sliding.
+//   M_roll = -mu_r R* Fn w_r/|w_r| (Ai et al. 2011 type A), w_r the relative spin without its twist.
+//   Stored energy: 8/15 E* sqrt(R*) dn^{5/2} + 1/2 St |xi|^2.
 #include <math.h>
 
 #include "contact/law_abi.h"
@@ -44,11 +46,28 @@ void evaluate(const shearbox_pair_params* p, const shearbox_contact_state* s, sh
       xi[k] = -f->tangential[k] / St;
     }
   }
+
+  for (int k = 0; k < 3; ++k) f->rolling[k] = 0.0;
+  if (p->mu_r > 0.0 && f->normal > 0.0) {
+    const double wn = dot(s->wrel_damping, s->n);
+    double roll[3];
+    for (int k = 0; k < 3; ++k) roll[k] = s->wrel_damping[k] - wn * s->n[k];
+    const double speed = sqrt(dot(roll, roll));
+    if (speed > 0.0)
+      for (int k = 0; k < 3; ++k) f->rolling[k] = -p->mu_r * s->Rstar * f->normal / speed * roll[k];
+  }
+}
+
+double stored_energy(const shearbox_pair_params* p, const shearbox_contact_state* s, const shearbox_history* h) {
+  if (!(s->overlap > 0.0)) return 0.0;
+  const double a = sqrt(s->Rstar * s->overlap);
+  const double* xi = h->tangential;
+  return 8.0 / 15.0 * p->Estar * a * s->overlap * s->overlap + 0.5 * 8.0 * p->Gstar * a * dot(xi, xi);
 }
 
 const shearbox_law law = {SHEARBOX_LAW_ABI_VERSION, "example_hertz_mindlin",
                           "example plug-in: EDEM Hertz-Mindlin no-slip through the C ABI",
-                          SHEARBOX_TOTAL_DISPLACEMENT, evaluate};
+                          SHEARBOX_TOTAL_DISPLACEMENT, evaluate, stored_energy};
 
 }  // namespace
 

@@ -24,6 +24,8 @@ AnyLaw load_plugin_law(const std::string& path) {
     if (!(std::isalnum(static_cast<unsigned char>(*c)) || *c == '_'))
       throw fail(std::string("its law's name \"") + api->name + "\" may hold letters, digits and '_' only");
   if (!api->evaluate) throw fail(std::string("its law \"") + api->name + "\" has no evaluate function");
+  if (!api->stored_energy)
+    throw fail(std::string("its law \"") + api->name + "\" has no stored_energy function (the energy audit needs it)");
   if (api->tangential_spring != SHEARBOX_TOTAL_DISPLACEMENT && api->tangential_spring != SHEARBOX_INCREMENTAL_FORCE)
     throw fail("tangential_spring = " + std::to_string(api->tangential_spring) +
                " is neither SHEARBOX_TOTAL_DISPLACEMENT (0) nor SHEARBOX_INCREMENTAL_FORCE (1)");

@@ -18,7 +18,7 @@ namespace {
 System spinning_pair(double mu_r, const Vec3& w0) {
   System s;
   const int m = s.materials.add({"a", 1e7, 0.3, 2000.0});
-  s.materials.set_pair_material(m, m, {0.5, 0.0});  // frictionless: only the rolling torque acts
+  s.materials.set_pair_material(m, m, {0.5, 0.0, mu_r});  // frictionless: only the rolling torque acts
   const double r = 0.005, R = 0.05, Rstar = r * R / (r + R);
   const double mass = 2000.0 * 4.0 / 3.0 * pi * r * r * r;
   const double Estar = 1e7 / (2.0 * (1.0 - 0.3 * 0.3));
@@ -28,7 +28,6 @@ System spinning_pair(double mu_r, const Vec3& w0) {
   s.particles.add(Vec3(0, 0, R + r - d), r, 2000.0, m);
   s.particles.w[1] = w0;
   s.settings.gravity = Vec3(0, 0, -9.81);
-  s.settings.rolling_friction = mu_r;
   s.settings.dt = 0.05 * rayleigh_time(s.materials.material(m), r);
   s.initialise();
   return s;

@@ -65,12 +65,19 @@ TEST_CASE("energy: the Hertz strain energy is the integral of the Hertz force", 
   // Simpson's rule on F(d) = 4/3 E* sqrt(R*) d^{3/2} from 0 to delta against 8/15 E* sqrt(R*) delta^{5/2}.
   const double E = 3e7, R = 0.004, delta = 2e-4;
   const int n = 2000;
+  PairParams p;
+  p.Estar = E;
+  ContactState st;
+  st.Rstar = R;
   double sum = 0.0;
   for (int k = 0; k <= n; ++k) {
     const double w = (k == 0 || k == n) ? 1.0 : (k % 2 ? 4.0 : 2.0);
-    sum += w * hertz::normal_elastic(E, R, delta * k / n);
+    st.overlap = delta * k / n;
+    sum += w * HertzNormal::terms(p, st).fn_elastic;
   }
-  CHECK(sum * delta / n / 3.0 == Approx(hertz::normal_energy(E, R, delta)).epsilon(1e-6));
+  st.overlap = delta;
+  CHECK(sum * delta / n / 3.0 == Approx(HertzNormal::energy(p, st)).epsilon(1e-6));
+  CHECK(HertzNormal::energy(p, st) == Approx(8.0 / 15.0 * E * std::sqrt(R) * std::pow(delta, 2.5)).epsilon(1e-14));
 }
 
 TEST_CASE("energy audit: a rigid wall that hits a resting sphere elastically gives it 2v and does that work",
