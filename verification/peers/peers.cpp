@@ -234,9 +234,10 @@ std::string design_note(const std::string& peer, const std::string& case_name) {
        "damping tsuji maps e to alpha by Tsuji's polynomial (alpha(0.2) = 0.720) and damps with alpha sqrt(m* 4/3 E* a); "
        "the EDEM form needs alpha = sqrt(5)|beta(e)| (1.019 at e = 0.2), so LAMMPS damps less and rebounds higher"},
       {"lammps", "chung_ooi_6/",
-       "where the impact passes from sliding to sticking (small w0) the tangential model differs: with e remapped so "
-       "that the normal restitution is right, beta moves further off (-0.45 at w0 = 5); cause not isolated further"},
-      {"lammps", "chung_ooi_8/", "as chung_ooi_6: the tangential model differs where sliding turns to sticking"},
+       "caps Ft by mu |Fn + Fn damping| and, while sliding, resets the spring to the cap minus the tangential damping "
+       "(src/GRANULAR/pair_granular.cpp): both changes in this code's law give beta = -0.250, -0.604, -0.796 at "
+       "w0 = 5, 10, 20 (al alloy) against LAMMPS's -0.291, -0.605, -0.792; either alone passes or fails otherwise"},
+      {"lammps", "chung_ooi_8/", "as chung_ooi_6: the Coulomb cap on the damped normal force and the sliding reset"},
       {"liggghts", "chung_ooi_3/clipped/",
        "the deck cannot ask the LIGGGHTS hertz model to clip the total normal force at zero: it keeps the tensile "
        "damping and returns e"},
