@@ -30,7 +30,7 @@ struct ContactState {
   Vec3 n = Vec3::UnitZ();
   Vec3 vrel = Vec3::Zero();
   Vec3 vrel_damping = Vec3::Zero();
-  Vec3 wrel_damping = Vec3::Zero();  // spin of i minus spin of j (a wall: 0), predicted end-of-step
+  Vec3 wrel_damping = Vec3::Zero();  // spin of i minus spin of j (a wall's spin is 0), predicted end-of-step
   double Rstar = 0.0;  // effective radius
   double mstar = 0.0;  // effective mass
   double dt = 0.0;

@@ -28,7 +28,7 @@ typedef struct {
   double n[3];            /* unit normal from i to j */
   double vrel[3];         /* contact-point velocity of i relative to j, half-step [m/s] */
   double vrel_damping[3]; /* the same from the predicted end-of-step velocities, for damping [m/s] */
-  double wrel_damping[3]; /* spin of i minus spin of j (a wall: 0), predicted end-of-step [rad/s] */
+  double wrel_damping[3]; /* spin of i minus spin of j (a wall's spin is 0), predicted end-of-step [rad/s] */
   double Rstar, mstar;    /* effective radius [m] and mass [kg] */
   double dt;              /* time step [s] */
 } shearbox_contact_state;

@@ -24,18 +24,19 @@ PartDescription describe_part(std::string_view role) {
 }
 }  // namespace
 
+template <class L>
+LawDescription describe_law() {
+  LawDescription d{L::name, L::description, {}};
+  if constexpr (requires { typename L::normal_part; })  // a composed law; any other has no parts to list
+    d.parts = {describe_part<typename L::normal_part>("normal"), describe_part<typename L::damping_part>("damping"),
+               describe_part<typename L::tangential_part>("tangential"),
+               describe_part<typename L::rolling_part>("rolling")};
+  return d;
+}
+
 std::vector<LawDescription> describe_laws() {
   std::vector<LawDescription> out;
-  std::apply(
-      [&](auto... law) {
-        (out.push_back({decltype(law)::name, decltype(law)::description,
-                        {describe_part<typename decltype(law)::normal_part>("normal"),
-                         describe_part<typename decltype(law)::damping_part>("damping"),
-                         describe_part<typename decltype(law)::tangential_part>("tangential"),
-                         describe_part<typename decltype(law)::rolling_part>("rolling")}}),
-         ...);
-      },
-      AllLaws{});
+  std::apply([&](auto... law) { (out.push_back(describe_law<decltype(law)>()), ...); }, AllLaws{});
   return out;
 }
 

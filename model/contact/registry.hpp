@@ -35,7 +35,8 @@ TangentialSpring tangential_spring(const AnyLaw& law);
 AnyLaw with_tensile(AnyLaw law, TensileDamping tensile);
 
 // What a registered law is composed of (composed_law.hpp): its parts in the order normal, damping,
-// tangential, rolling, each with its name, history size and the configuration keys it reads.
+// tangential, rolling, each with its name, history size and the configuration keys it reads (none
+// for a law that is not a composition).
 struct PartDescription {
   std::string_view role, name;
   std::size_t history_doubles;

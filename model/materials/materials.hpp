@@ -29,7 +29,7 @@ struct PairParams {
   double mu = 0.0;     // Coulomb coefficient
   double restitution = 1.0;
   double mu_r = 0.0;   // rolling-resistance coefficient (contact/parts/rolling.hpp)
-  // sqrt(2 E*) and sqrt(8 G*), so that the law needs one square root for sqrt(S m*) (see hertz_mindlin.hpp).
+  // sqrt(2 E*) and sqrt(8 G*), so that the law needs one square root for sqrt(S m*) (see contact/parts/edem_damping.hpp).
   double sqrt_2Estar = 0.0, sqrt_8Gstar = 0.0;
   static PairParams make(double Estar, double Gstar, double beta, double mu, double restitution, double mu_r);
 };

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
@@ -95,14 +96,22 @@ int report_all_laws_markdown(const std::function<void(const std::string&)>& writ
   laws.insert(laws.end(), extra.begin(), extra.end());
   std::vector<std::string> names;
   for (const AnyLaw& l : laws) names.emplace_back(law_name(l));
-  std::vector<std::vector<std::pair<std::string, CaseResult>>> per_law;  // (group, result) per law
+  // Per law, its results by case name; the rows are the cases in catalogue order, group by group, each
+  // group's cases as any law reported them (a group that stopped for one law has only GROUP/stopped there).
+  std::vector<std::map<std::string, CaseResult>> per_law(names.size());
+  std::vector<const CaseResult*> rows;  // the first law's result that names each row
   std::vector<int> failed(names.size(), 0);
-  for (std::size_t l = 0; l < names.size(); ++l) {
-    per_law.emplace_back();
-    for (const Group& g : catalogue())
-      for (const CaseResult& r : run_group(g, laws[l])) {
-        per_law.back().emplace_back(g.name, r);
+  std::vector<std::size_t> counted(names.size(), 0);
+  for (const Group& g : catalogue()) {
+    std::vector<std::vector<CaseResult>> results;
+    for (std::size_t l = 0; l < names.size(); ++l) results.push_back(run_group(g, laws[l]));
+    for (std::size_t l = 0; l < names.size(); ++l)
+      for (CaseResult& r : results[l]) {
         failed[l] += !r.pass;
+        ++counted[l];
+        const auto [it, fresh] = per_law[l].emplace(r.name, std::move(r));
+        const bool new_row = std::none_of(rows.begin(), rows.end(), [&](const CaseResult* q) { return q->name == it->first; });
+        if (fresh && new_row) rows.push_back(&it->second);
       }
   }
   std::string t = "| case | quantity | expected | tolerance |";
@@ -110,19 +119,18 @@ int report_all_laws_markdown(const std::function<void(const std::string&)>& writ
   t += "\n|---|---|---|---|";
   for (std::size_t l = 0; l < names.size(); ++l) t += "---|";
   t += "\n";
-  const auto& first = per_law.front();
-  for (std::size_t k = 0; k < first.size(); ++k) {
-    const CaseResult& r = first[k].second;
+  for (const CaseResult* row : rows) {
+    const CaseResult& r = *row;
     t += formatted("| %s | %s | %.6g | %.3g %s |", r.name.c_str(), escaped(r.quantity).c_str(), r.expected, r.tolerance,
                    short_kind(r.kind));
     for (std::size_t l = 0; l < names.size(); ++l) {
-      const bool same = k < per_law[l].size() && per_law[l][k].second.name == r.name;
-      if (!same) {
+      const auto it = per_law[l].find(r.name);
+      if (it == per_law[l].end()) {
         t += " (not run) |";
         continue;
       }
-      const CaseResult& m = per_law[l][k].second;
-      // A law-specific case holds each law to its own closed form: say so where it differs from the first law's.
+      const CaseResult& m = it->second;
+      // A law-specific case holds each law to its own closed form: say so where it differs from the row's.
       const std::string own = m.expected == r.expected ? "" : formatted("; expected %.6g for this law", m.expected);
       t += formatted(" %.6g (%.3g%s)%s |", m.measured, m.error, own.c_str(), m.pass ? "" : " **FAIL**");
     }
@@ -131,7 +139,7 @@ int report_all_laws_markdown(const std::function<void(const std::string&)>& writ
   t += "\n";
   int any = 0;
   for (std::size_t l = 0; l < names.size(); ++l) {
-    t += formatted("%slaw `%s`: %zu passed, %d failed", l ? "; " : "", names[l].c_str(), per_law[l].size() - failed[l],
+    t += formatted("%slaw `%s`: %zu passed, %d failed", l ? "; " : "", names[l].c_str(), counted[l] - failed[l],
                    failed[l]);
     any += failed[l];
   }

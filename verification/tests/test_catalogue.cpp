@@ -7,7 +7,10 @@
 #include <string>
 #include <vector>
 
+#include <cmath>
+
 #include "catalogue/catalogue.hpp"
+#include "catalogue/report.hpp"
 #include "per_law.hpp"
 
 using namespace dem;
@@ -72,4 +75,29 @@ TEST_CASE("the law-specific cases tell the Hertz-Mindlin laws apart: each passes
   }
   CHECK(total);
   CHECK(incremental);
+}
+
+namespace {
+// A law whose force is not a number: every simulation with it trips the guard on non-finite loads.
+void nan_force(const shearbox_pair_params*, const shearbox_contact_state*, shearbox_history*, int, shearbox_force* f) {
+  f->normal = std::nan("");
+  for (int k = 0; k < 3; ++k) f->tangential[k] = f->rolling[k] = 0.0;
+}
+double no_energy(const shearbox_pair_params*, const shearbox_contact_state*, const shearbox_history*) { return 0.0; }
+const shearbox_law nan_law = {SHEARBOX_LAW_ABI_VERSION, "nan_law", "a force that is not a number",
+                              SHEARBOX_TOTAL_DISPLACEMENT, nan_force, no_energy};
+}  // namespace
+
+TEST_CASE("a catalogue group whose simulation stops reports GROUP/stopped, and the groups after it still run",
+          "[verification]") {
+  dem::PluginLaw law;
+  law.api = &nan_law;
+  std::string out;
+  const int failed = dem::verification::report_law(law, "nan_law", {"momentum", "symmetry"},
+                                                   dem::verification::ReportFormat::json,
+                                                   [&](const std::string& s) { out += s; });
+  CHECK(failed > 1);
+  CHECK(out.find("\"momentum/stopped\"") != std::string::npos);  // the 600-sphere cloud's guard, as one failed case
+  CHECK(out.find("non-finite") != std::string::npos);             // with the guard's message
+  CHECK(out.find("\"group\": \"symmetry\"") != std::string::npos);  // the next group ran
 }

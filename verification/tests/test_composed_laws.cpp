@@ -2,6 +2,7 @@
 // the one that acts. The catalogue checks the laws' physics; these check the composition.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <string>
@@ -26,19 +27,25 @@ TEST_CASE("every configuration key a law's parts declare is in the parameter tab
         CHECK(t->hi == p.hi);
         ++checked;
       }
-  CHECK(checked >= 2 * 7);  // both laws: 2 normal, 1 damping, 2 tangential, 2 rolling keys
+  CHECK(checked >= 2 * 7);  // the two Hertz-Mindlin laws: 2 normal, 1 damping, 2 tangential, 2 rolling keys
 }
 
 TEST_CASE("the two Hertz-Mindlin laws share their normal, damping and rolling parts and differ in the tangential one",
           "[verification]") {
   const auto laws = describe_laws();
-  REQUIRE(laws.size() == 2);
+  auto find = [&](std::string_view name) {
+    const auto it = std::find_if(laws.begin(), laws.end(), [&](const LawDescription& d) { return d.name == name; });
+    REQUIRE(it != laws.end());
+    REQUIRE(it->parts.size() == 4);
+    return *it;
+  };
+  const LawDescription total = find(HertzMindlinEDEM::name), incremental = find(HertzMindlinIncremental::name);
   for (std::size_t k = 0; k < 4; ++k) {
-    INFO("part " << laws[0].parts[k].role);
-    CHECK((laws[0].parts[k].name == laws[1].parts[k].name) == (laws[0].parts[k].role != "tangential"));
+    INFO("part " << total.parts[k].role);
+    CHECK((total.parts[k].name == incremental.parts[k].name) == (total.parts[k].role != "tangential"));
   }
   std::size_t history = 0;
-  for (const auto& part : laws[0].parts) history += part.history_doubles;
+  for (const auto& part : total.parts) history += part.history_doubles;
   CHECK(history == HertzMindlinEDEM::history_doubles);
   CHECK(history <= ContactHistory::capacity_doubles);
 }

@@ -1,7 +1,7 @@
 #pragma once
 // What every part of a composed contact law declares (composed_law.hpp): a name, the configuration
 // keys it reads (with unit and allowed range), and how many doubles of per-contact history it keeps.
-// The declarations are metadata for people and checks: `shearbox verify --list-laws` prints them, and a
+// The declarations are metadata for people and checks: `shearbox verify --describe-laws` prints them, and a
 // test holds each key, unit and range to the shear-box parameter table (model/io/parameters.cpp).
 #include <array>
 #include <cstddef>
