@@ -31,6 +31,16 @@ inline constexpr std::array parameters{
 [[gnu::always_inline]] inline double stiffness(const PairParams& p, const HertzNormal::Terms& n) {
   return 8.0 * p.Gstar * n.a;
 }
+// What both tangential parts need of a contact: St and the tangential relative velocity, half-step
+// (it moves the history) and predicted end-of-step (it is damped; ContactState).
+struct TangentialMotion {
+  double St;
+  Vec3 vt, vt_damping;
+};
+[[gnu::always_inline]] inline TangentialMotion tangential_motion(const PairParams& p, const ContactState& s,
+                                                                const HertzNormal::Terms& n) {
+  return {stiffness(p, n), s.vrel - s.n * s.vrel.dot(s.n), s.vrel_damping - s.n * s.vrel_damping.dot(s.n)};
+}
 // Caps ft at mu fn_elastic; returns true when the contact slides.
 inline bool coulomb_cap(Vec3& ft, double mu, double fn_elastic) {
   const double limit = mu * fn_elastic;
@@ -52,12 +62,10 @@ struct MindlinTotalDisplacement {
   template <class DampingTerms>
   [[gnu::always_inline]] static Vec3 force(const PairParams& p, const ContactState& s, const HertzNormal::Terms& n,
                                            const DampingTerms& d, ContactHistory& h) {
-    const double St = mindlin::stiffness(p, n);
-    const Vec3 vt = s.vrel - s.n * s.vrel.dot(s.n);
-    const Vec3 vt_damping = s.vrel_damping - s.n * s.vrel_damping.dot(s.n);
-    h.tangential = into_tangent_plane(h.tangential, s.n) + vt * s.dt;
-    Vec3 ft = -St * h.tangential - d.tangential * vt_damping;
-    if (mindlin::coulomb_cap(ft, p.mu, n.fn_elastic)) h.tangential = -ft / St;
+    const mindlin::TangentialMotion m = mindlin::tangential_motion(p, s, n);
+    h.tangential = into_tangent_plane(h.tangential, s.n) + m.vt * s.dt;
+    Vec3 ft = -m.St * h.tangential - d.tangential * m.vt_damping;
+    if (mindlin::coulomb_cap(ft, p.mu, n.fn_elastic)) h.tangential = -ft / m.St;
     return ft;
   }
   // Energy in the spring at the current stiffness: 1/2 St |xi|^2.
@@ -75,11 +83,9 @@ struct MindlinIncrementalForce {
   template <class DampingTerms>
   [[gnu::always_inline]] static Vec3 force(const PairParams& p, const ContactState& s, const HertzNormal::Terms& n,
                                            const DampingTerms& d, ContactHistory& h) {
-    const double St = mindlin::stiffness(p, n);
-    const Vec3 vt = s.vrel - s.n * s.vrel.dot(s.n);
-    const Vec3 vt_damping = s.vrel_damping - s.n * s.vrel_damping.dot(s.n);
-    h.tangential = into_tangent_plane(h.tangential, s.n) - St * vt * s.dt;
-    Vec3 ft = h.tangential - d.tangential * vt_damping;
+    const mindlin::TangentialMotion m = mindlin::tangential_motion(p, s, n);
+    h.tangential = into_tangent_plane(h.tangential, s.n) - m.St * m.vt * s.dt;
+    Vec3 ft = h.tangential - d.tangential * m.vt_damping;
     if (mindlin::coulomb_cap(ft, p.mu, n.fn_elastic)) h.tangential = ft;
     return ft;
   }
