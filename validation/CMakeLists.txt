@@ -11,6 +11,7 @@ add_executable(validation_tests
   test_diagnosis_twin.cpp
   test_preparation.cpp
   test_disk_face.cpp
+  test_square_box.cpp
   test_test_step.cpp
   test_backend_codec.cpp
 )

@@ -1,6 +1,7 @@
 #include "experiments/shear_box.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -61,28 +62,31 @@ std::size_t soil_count(const Particles& p) {
   return p.size();
 }
 
+// The upper ring's axis (x, y): the cylinder's origin, or a box's -x face moved back by half the length.
+Vec3 upper_axis(const System& s, const BoxSection& b) {
+  const Vec3& o = s.walls[rig::upper_ring].origin;
+  return b.round ? Vec3(o.x(), o.y(), 0.0) : Vec3(o.x() + b.half_x, 0.0, 0.0);
+}
+bool outside(const Vec3& x, const ShearBoxConfig& c, const BoxSection& b, const Vec3& upper, double zdisk) {
+  const Vec3 axis = x.z() < c.ring_height ? Vec3::Zero() : upper;
+  return x.z() < 0.0 || x.z() > zdisk || !b.contains(x.x() - axis.x(), x.y() - axis.y());
+}
 std::size_t escaped_count(const System& s, const ShearBoxConfig& c) {
   const Particles& p = s.particles;
-  const Vec3 upper = s.walls[rig::upper_ring].origin;
+  const BoxSection b = section(c);
+  const Vec3 upper = upper_axis(s, b);
   const double zdisk = s.walls[rig::disk].origin.z();
   std::size_t n = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec3& x = p.x[i];
-    const Vec3 axis = x.z() < c.ring_height ? Vec3::Zero() : Vec3(upper.x(), upper.y(), 0.0);
-    const double rho = std::hypot(x.x() - axis.x(), x.y() - axis.y());
-    if (x.z() < 0.0 || x.z() > zdisk || rho > c.box_radius) ++n;
-  }
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (outside(p.x[i], c, b, upper, zdisk)) ++n;
   return n;
 }
 // The first particle outside the rig (for the guard's message).
 std::size_t first_escaped(const System& s, const ShearBoxConfig& c) {
-  const Vec3 upper = s.walls[rig::upper_ring].origin;
-  for (std::size_t i = 0; i < s.particles.size(); ++i) {
-    const Vec3& x = s.particles.x[i];
-    const double ax = x.z() < c.ring_height ? 0.0 : upper.x(), ay = x.z() < c.ring_height ? 0.0 : upper.y();
-    if (x.z() < 0.0 || x.z() > s.walls[rig::disk].origin.z() || std::hypot(x.x() - ax, x.y() - ay) > c.box_radius)
-      return i;
-  }
+  const BoxSection b = section(c);
+  const Vec3 upper = upper_axis(s, b);
+  for (std::size_t i = 0; i < s.particles.size(); ++i)
+    if (outside(s.particles.x[i], c, b, upper, s.walls[rig::disk].origin.z())) return i;
   return s.particles.size();
 }
 // The guard's message: the step, the first particle outside, its position and the rig's bounds there.
@@ -91,17 +95,52 @@ SimulationError escape_error(const System& s, const ShearBoxConfig& c, std::size
   std::ostringstream o;
   o << "step " << s.steps << " (" << when << "): " << count << " particle(s) outside the rig; the first, particle "
     << i << ", is at (" << s.particles.x[i].x() << ", " << s.particles.x[i].y() << ", " << s.particles.x[i].z()
-    << ") m, outside the rings of radius " << c.box_radius << " m or below the base (z = 0) or above the disk (z = "
+    << ") m, outside " << section(c).describe() << " or below the base (z = 0) or above the disk (z = "
     << s.walls[rig::disk].origin.z() << " m)";
   return SimulationError(o.str());
 }
 }  // namespace
 
+bool BoxSection::contains(double dx, double dy, double margin) const {
+  if (round) return std::hypot(dx, dy) <= radius - margin;
+  return std::abs(dx) <= half_x - margin && std::abs(dy) <= half_y - margin;
+}
+
+std::string BoxSection::describe() const {
+  std::ostringstream o;
+  if (round)
+    o << "the rings of radius " << radius << " m";
+  else
+    o << "the box of " << 2.0 * half_x << " x " << 2.0 * half_y << " m";
+  return o.str();
+}
+
+BoxSection section(const ShearBoxConfig& c) {
+  BoxSection b;
+  b.round = c.shape == "cylinder";
+  b.radius = c.box_radius;
+  b.half_x = 0.5 * c.box_length;
+  b.half_y = 0.5 * (c.shape == "rectangle" ? c.box_width : c.box_length);
+  return b;
+}
+
+Vec3 part_force(const System& s, rig::Wall part) {
+  Vec3 f = Vec3::Zero();
+  each_wall_of(s, part, [&](std::size_t w) { f += s.walls[w].force; });
+  return f;
+}
+
 void validate(const ShearBoxConfig& c) {
   auto pos = [](const std::string& k, double v) {
     if (!(v > 0.0)) throw std::invalid_argument(bad(k, v, "must be > 0"));
   };
-  pos("geometry.box_radius", c.box_radius);
+  if (c.shape != "cylinder" && c.shape != "square" && c.shape != "rectangle")
+    throw std::invalid_argument("shear_box.geometry.shape = \"" + c.shape +
+                                "\" is not allowed; allowed: cylinder, square, rectangle");
+  if (c.shape == "cylinder") pos("geometry.box_radius", c.box_radius);
+  if (c.shape != "cylinder") pos("geometry.box_length", c.box_length);
+  if (c.shape == "rectangle") pos("geometry.box_width", c.box_width);
+  const BoxSection box = section(c);
   pos("geometry.ring_height", c.ring_height);
   pos("particles.radius_min", c.radius_min);
   pos("protocol.dt", c.dt);
@@ -113,9 +152,10 @@ void validate(const ShearBoxConfig& c) {
   pos("material.young_modulus", c.soil.young_modulus);
   if (!(c.radius_max >= c.radius_min))
     throw std::invalid_argument(bad("particles.radius_max", c.radius_max, "must be >= particles.radius_min"));
-  if (!(2.0 * c.radius_max < c.box_radius))
+  if (!(2.0 * c.radius_max < box.inradius()))
     throw std::invalid_argument(bad("particles.radius_max", c.radius_max,
-                                    "the largest sphere must fit in the box: 2 radius_max < geometry.box_radius"));
+                                    "the largest sphere must fit in the box: 2 radius_max < geometry.box_radius "
+                                    "(cylinder) or half the shorter side (square, rectangle)"));
   if (!(c.soil.poisson_ratio > -1.0 && c.soil.poisson_ratio < 0.5))
     throw std::invalid_argument(bad("material.poisson_ratio", c.soil.poisson_ratio, "must be in (-1, 0.5)"));
   if (!(c.restitution > 0.0 && c.restitution <= 1.0))
@@ -168,8 +208,9 @@ void validate(const ShearBoxConfig& c) {
                                 "\" is not allowed; allowed: plate, spheres");
   if (c.disk_face == "spheres") {
     const double rd = c.disk_sphere_radius, hole = 2.0 * rd / std::sqrt(3.0) - rd;
-    if (!(rd > 0.0 && rd < 0.5 * (c.box_radius - c.disk_clearance)))
-      throw std::invalid_argument(bad("geometry.disk_sphere_radius", rd, "must be in (0, half the disk radius)"));
+    if (!(rd > 0.0 && rd < 0.5 * (box.inradius() - c.disk_clearance)))
+      throw std::invalid_argument(bad("geometry.disk_sphere_radius", rd,
+                                      "must be in (0, half the disk's radius or half-side)"));
     if (!(hole < c.radius_min))
       throw std::invalid_argument(bad("geometry.disk_sphere_radius", rd,
                                       "must leave holes between the disk's spheres smaller than particles.radius_min "
@@ -214,11 +255,11 @@ double volume_below(double z, double r, double H) {
 }
 }  // namespace
 
-double ring_region_porosity(const Particles& p, double radius, double height) {
+double ring_region_porosity(const Particles& p, double section_area, double height) {
   double solid = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
     solid += volume_below(p.x[i].z(), p.radius[i], height) - volume_below(p.x[i].z(), p.radius[i], 0.0);
-  return 1.0 - solid / (pi * radius * radius * height);
+  return 1.0 - solid / (section_area * height);
 }
 
 namespace {
@@ -235,11 +276,11 @@ void check_packing(const ShearBoxConfig& c, const Packing& pk) {
                                   " m or a centre that is not finite");
     // Centres within the rings and the sleeve, as far as a settled sphere's wall overlap allows.
     const double slack = c.max_overlap_fraction * r;
-    if (std::hypot(x.x(), x.y()) + r > c.box_radius + slack || x.z() - r < -slack || x.z() + r > top + slack)
+    if (!section(c).contains(x.x(), x.y(), r - slack) || x.z() - r < -slack || x.z() + r > top + slack)
       throw std::invalid_argument("sphere " + std::to_string(k) + " of the packing (centre " + std::to_string(x.x()) +
                                   ", " + std::to_string(x.y()) + ", " + std::to_string(x.z()) + " m, radius " +
-                                  std::to_string(r) + " m) is not inside the rig's rings and sleeve (radius " +
-                                  std::to_string(c.box_radius) + " m, height " + std::to_string(top) + " m)");
+                                  std::to_string(r) + " m) is not inside the rig (" + section(c).describe() +
+                                  ", sleeve top at " + std::to_string(top) + " m)");
   }
 }
 
@@ -264,14 +305,36 @@ Sample prepare(const ShearBoxConfig& c, const Packing* given, const std::atomic<
   set_friction(!frictionless);
 
   const double Rb = c.box_radius, h = c.ring_height;
+  const BoxSection box = section(c);
   s.walls.resize(rig::count);
   s.walls[rig::base] = make_plane("base", Vec3::Zero(), Vec3::UnitZ(), steel);
-  s.walls[rig::lower_ring] = make_cylinder("lower_ring", Vec3::Zero(), Vec3::UnitZ(), Rb, h, steel);
-  s.walls[rig::lower_rim] = make_annulus("lower_rim", Vec3(0, 0, h), Vec3::UnitZ(), Rb, Rb + c.rim_width, steel);
-  s.walls[rig::upper_ring] = make_cylinder("upper_ring", Vec3(0, 0, h), Vec3::UnitZ(), Rb, c.sleeve_height, steel);
-  s.walls[rig::upper_rim] = make_annulus("upper_rim", Vec3(0, 0, h), Vec3::UnitZ(), Rb, Rb + c.rim_width, steel);
   // The disk starts as a lid at the top of the sleeve and is lowered onto the bed for loading.
-  s.walls[rig::disk] = make_disc("disk", Vec3(0, 0, h + c.sleeve_height), -Vec3::UnitZ(), Rb - c.disk_clearance, steel);
+  if (box.round) {
+    s.walls[rig::lower_ring] = make_cylinder("lower_ring", Vec3::Zero(), Vec3::UnitZ(), Rb, h, steel);
+    s.walls[rig::lower_rim] = make_annulus("lower_rim", Vec3(0, 0, h), Vec3::UnitZ(), Rb, Rb + c.rim_width, steel);
+    s.walls[rig::upper_ring] = make_cylinder("upper_ring", Vec3(0, 0, h), Vec3::UnitZ(), Rb, c.sleeve_height, steel);
+    s.walls[rig::upper_rim] = make_annulus("upper_rim", Vec3(0, 0, h), Vec3::UnitZ(), Rb, Rb + c.rim_width, steel);
+    s.walls[rig::disk] = make_disc("disk", Vec3(0, 0, h + c.sleeve_height), -Vec3::UnitZ(), Rb - c.disk_clearance, steel);
+  } else {
+    // Each ring: four faces (-x, +x, -y, +y) meeting at the corners; the rims: frames around the opening.
+    const double a = box.half_x, b = box.half_y, w = c.rim_width;
+    auto faces = [&](const std::string& name, double z0, double height) {
+      const double zc = z0 + 0.5 * height, hz = 0.5 * height;
+      return std::array<Wall, 4>{make_rectangle(name, Vec3(-a, 0, zc), Vec3::UnitX(), Vec3::UnitY(), b, hz, steel),
+                                 make_rectangle(name + "_px", Vec3(a, 0, zc), Vec3::UnitX(), Vec3::UnitY(), b, hz, steel),
+                                 make_rectangle(name + "_my", Vec3(0, -b, zc), Vec3::UnitY(), Vec3::UnitX(), a, hz, steel),
+                                 make_rectangle(name + "_py", Vec3(0, b, zc), Vec3::UnitY(), Vec3::UnitX(), a, hz, steel)};
+    };
+    const auto lower = faces("lower_ring", 0.0, h), upper = faces("upper_ring", h, c.sleeve_height);
+    s.walls[rig::lower_ring] = lower[0];
+    s.walls[rig::upper_ring] = upper[0];
+    s.walls[rig::lower_rim] = make_rectangle("lower_rim", Vec3(0, 0, h), Vec3::UnitZ(), Vec3::UnitX(), a + w, b + w, steel, a, b);
+    s.walls[rig::upper_rim] = make_rectangle("upper_rim", Vec3(0, 0, h), Vec3::UnitZ(), Vec3::UnitX(), a + w, b + w, steel, a, b);
+    s.walls[rig::disk] = make_rectangle("disk", Vec3(0, 0, h + c.sleeve_height), -Vec3::UnitZ(), Vec3::UnitX(),
+                                        a - c.disk_clearance, b - c.disk_clearance, steel);
+    for (const auto* ring : {&lower, &upper})
+      for (int k = 1; k < 4; ++k) s.walls.push_back((*ring)[k]);
+  }
 
   // Fill: seeded random sequential placement of non-overlapping spheres in the cylinder, between the
   // height floor and fill_height, until their volume reaches `solid`.
@@ -295,8 +358,14 @@ Sample prepare(const ShearBoxConfig& c, const Packing* given, const std::atomic<
     for (double r : radii) {
       bool placed = false;
       for (int attempt = 0; attempt < 200000 && !placed; ++attempt) {
-        const double rho = (Rb - r) * std::sqrt(u(rng)), phi = 2.0 * pi * u(rng);
-        const Vec3 x(rho * std::cos(phi), rho * std::sin(phi), floor + r + (c.fill_height - floor - 2.0 * r) * u(rng));
+        Vec3 x;
+        if (box.round) {
+          const double rho = (Rb - r) * std::sqrt(u(rng)), phi = 2.0 * pi * u(rng);
+          x = Vec3(rho * std::cos(phi), rho * std::sin(phi), floor + r + (c.fill_height - floor - 2.0 * r) * u(rng));
+        } else {
+          const double px = (box.half_x - r) * (2.0 * u(rng) - 1.0), py = (box.half_y - r) * (2.0 * u(rng) - 1.0);
+          x = Vec3(px, py, floor + r + (c.fill_height - floor - 2.0 * r) * u(rng));
+        }
         placed = true;
         for (std::size_t k = 0; k < s.particles.size() && placed; ++k)
           placed = (s.particles.x[k] - x).norm() > s.particles.radius[k] + r;
@@ -307,7 +376,7 @@ Sample prepare(const ShearBoxConfig& c, const Packing* given, const std::atomic<
                                     std::to_string(c.fill_height) + " m)");
     }
   };
-  const double rings_volume = pi * Rb * Rb * 2.0 * h;
+  const double rings_volume = box.area() * 2.0 * h;
   if (given) {
     for (std::size_t k = 0; k < given->x.size(); ++k) {
       const double r = given->radius[k];
@@ -368,7 +437,7 @@ Sample prepare(const ShearBoxConfig& c, const Packing* given, const std::atomic<
     // solid volume are dropped onto it and settled, until the rings hold the target porosity (within
     // preparation_top_up_tolerance) or the rounds are used up (the porosity reached is reported).
     for (int k = 0; k < preparation_max_top_ups; ++k) {
-      const double missing = ring_region_porosity(s.particles, Rb, 2.0 * h) - c.fill_porosity;
+      const double missing = ring_region_porosity(s.particles, box.area(), 2.0 * h) - c.fill_porosity;
       if (missing <= preparation_top_up_tolerance) break;
       fill(missing * rings_volume, bed_top(s.particles));
       s.initialise();
@@ -389,9 +458,9 @@ Sample prepare(const ShearBoxConfig& c, const Packing* given, const std::atomic<
   rep.particles = s.particles.size();
   rep.solid_volume_m3 = volume;
   rep.bed_height_m = bed_top(s.particles);
-  rep.porosity = 1.0 - volume / (pi * Rb * Rb * rep.bed_height_m);
-  rep.porosity_in_rings = ring_region_porosity(s.particles, Rb, 2.0 * h);
-  rep.porosity_lower_ring = ring_region_porosity(s.particles, Rb, h);
+  rep.porosity = 1.0 - volume / (box.area() * rep.bed_height_m);
+  rep.porosity_in_rings = ring_region_porosity(s.particles, box.area(), 2.0 * h);
+  rep.porosity_lower_ring = ring_region_porosity(s.particles, box.area(), h);
   if (c.bonds_enabled && c.bond_stage == "after_settling") rep.bonds_formed = form_bonds(s.bonds, s.particles, c.bond);
   if (snapshots) snapshot(s, s.time);  // the finished sample, with its bonds
   return out;
@@ -430,14 +499,19 @@ ShearTestState start_shear_test(const Sample& sample, const ShearBoxConfig& c, d
     // the plate (no contacts among them), centres within the disk's radius less their own.
     Particles& p = st.system.particles;
     const double rd = c.disk_sphere_radius, gap = 1e-3 * rd, pitch = 2.0 * rd + gap, row = pitch * std::sqrt(3.0) / 2.0;
-    const double reach = c.box_radius - c.disk_clearance - rd;
+    const BoxSection box = section(c);
+    // Centres within the disk less their radius: a circle of `reach`, or a rectangle of half sides reach_x, reach_y.
+    const double reach = box.round ? c.box_radius - c.disk_clearance - rd : 0.0;
+    const double reach_x = box.round ? reach : box.half_x - c.disk_clearance - rd;
+    const double reach_y = box.round ? reach : box.half_y - c.disk_clearance - rd;
     disk.origin.z() += 2.0 * rd + gap;
     const double z = disk.origin.z() - rd - gap;
-    const int rows = static_cast<int>(reach / row);
+    const int rows = static_cast<int>(reach_y / row);
     for (int j = -rows; j <= rows; ++j)
-      for (int i = -static_cast<int>(reach / pitch) - 1; i <= static_cast<int>(reach / pitch) + 1; ++i) {
+      for (int i = -static_cast<int>(reach_x / pitch) - 1; i <= static_cast<int>(reach_x / pitch) + 1; ++i) {
         const Vec3 x(disk.origin.x() + (i + 0.5 * (j & 1)) * pitch, disk.origin.y() + j * row, z);
-        if (std::hypot(x.x() - disk.origin.x(), x.y() - disk.origin.y()) > reach) continue;
+        const double dx = x.x() - disk.origin.x(), dy = x.y() - disk.origin.y();
+        if (box.round ? std::hypot(dx, dy) > reach : (std::abs(dx) > reach_x || std::abs(dy) > reach_y)) continue;
         const std::size_t k = p.add(x, rd, c.soil.density, 0, disk.velocity, Vec3::Zero(), rd);
         p.motion[k] = Motion::fixed;
       }
@@ -459,7 +533,7 @@ void continue_shear_test(ShearTestState& st, const ShearBoxConfig& c, const Shea
     const double el = std::chrono::duration<double>(clock::now() - t0).count();
     const Vec3 d = disk.force(s);
     hooks.progress({phase, frac, el > 0 ? steps / el : 0.0, frac > 0 ? el * (1.0 - frac) / frac : 0.0,
-                    -(s.walls[rig::upper_ring].force.x() + s.walls[rig::upper_rim].force.x() +
+                    -(part_force(s, rig::upper_ring).x() + s.walls[rig::upper_rim].force.x() +
                       (c.disk_moves_with_ring ? d.x() : 0.0)),
                     d.z()});
   };
@@ -504,7 +578,7 @@ void continue_shear_test(ShearTestState& st, const ShearBoxConfig& c, const Shea
     st.breaks_before = s.bonds.breaks.size();
     // Shear: the upper ring, its rim and (by default) the disk move along +x at constant speed.
     const Vec3 vs(c.shear_speed, 0, 0);
-    s.walls[rig::upper_ring].velocity = vs;
+    each_wall_of(s, rig::upper_ring, [&](std::size_t w) { s.walls[w].velocity = vs; });
     s.walls[rig::upper_rim].velocity = vs;
     if (c.disk_moves_with_ring) s.walls[rig::disk].velocity.x() = c.shear_speed;
     st.x0 = s.walls[rig::upper_ring].origin.x();
@@ -534,13 +608,13 @@ void continue_shear_test(ShearTestState& st, const ShearBoxConfig& c, const Shea
       const Wall &ur = s.walls[rig::upper_ring], &um = s.walls[rig::upper_rim], &d = s.walls[rig::disk];
       r.time_s = s.time - st.t_start;
       r.shear_displacement_m = ur.origin.x() - st.x0;
-      r.force_ring_N = -ur.force.x();
+      r.force_ring_N = -part_force(s, rig::upper_ring).x();
       r.force_rim_N = -um.force.x();
       r.force_disk_N = -disk_force.x();
       // The moving part is what the actuator drives: the upper ring and its rim, and the disk when it
       // moves with them; a disk held in x belongs to the load frame, with the fixed part.
       r.shear_force_N = r.force_ring_N + r.force_rim_N + (c.disk_moves_with_ring ? r.force_disk_N : 0.0);
-      r.fixed_part_force_N = s.walls[rig::lower_ring].force.x() + s.walls[rig::lower_rim].force.x() +
+      r.fixed_part_force_N = part_force(s, rig::lower_ring).x() + s.walls[rig::lower_rim].force.x() +
                              s.walls[rig::base].force.x() + (c.disk_moves_with_ring ? 0.0 : disk_force.x());
       r.normal_force_N = disk_force.z();
       r.disk_height_m = d.origin.z();

@@ -5,6 +5,7 @@
 // Walls: base plane; lower ring (fixed) with a rim flange at the shear plane; upper ring (moving) with
 // its own rim flange; the loading disk inside the upper ring. The rims close the opening between the
 // rings when the upper ring moves, so no particle can leave through it.
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <stdexcept>
@@ -20,11 +21,16 @@
 namespace dem {
 
 struct ShearBoxConfig {
-  // Geometry [m]
-  double box_radius = 0.032;       // inner radius of both rings
+  // Geometry [m]. The rings' cross-section (docs/theory.md, the rig): "cylinder" of box_radius (the paper's
+  // 64 mm box), "square" of side box_length, or "rectangle" of box_length along the shear direction x by
+  // box_width across it (the 60 and 100 mm boxes of BS 1377-7 and ASTM D3080).
+  std::string shape = "cylinder";
+  double box_radius = 0.032;       // cylinder: inner radius of both rings
+  double box_length = 0.060;       // square and rectangle: inner side along x (square: both sides)
+  double box_width = 0.060;        // rectangle: inner side along y
   double ring_height = 0.0127;     // each ring; the shear plane is at z = ring_height
-  double rim_width = 0.020;        // radial width of the rim flanges: > shear distance + 2 radius_max
-  double disk_clearance = 0.0005;  // loading-disk radius = box_radius - disk_clearance
+  double rim_width = 0.020;        // width of the rim flanges outside the rings: > shear distance + 2 radius_max
+  double disk_clearance = 0.0005;  // gap between the loading disk (or plate) and the rings
   // The loading disk's face (docs/theory.md, the rig): "plate", a smooth rigid plane (friction_wall); or
   // "spheres", the plate faced with one hexagonal layer of spheres of disk_sphere_radius that move with
   // it, without contacts among them and touching the soil as soil spheres do: the paper's "disk made
@@ -91,10 +97,36 @@ struct ShearBoxConfig {
 inline double test_step(const ShearBoxConfig& c) { return c.test_dt > 0.0 ? c.test_dt : c.dt; }
 void validate(const ShearBoxConfig& c);
 
-// Wall indices of the rig inside the System.
+// The rings' cross-section, centred on the rig's axis (x = y = 0 before the shear).
+struct BoxSection {
+  bool round = true;
+  double radius = 0.0;                // round
+  double half_x = 0.0, half_y = 0.0;  // rectangular: half the sides
+  double area() const { return round ? pi * radius * radius : (2.0 * half_x) * (2.0 * half_y); }
+  double inradius() const { return round ? radius : std::min(half_x, half_y); }
+  // Whether the point (dx, dy) from the axis lies at least margin inside the walls.
+  bool contains(double dx, double dy, double margin = 0.0) const;
+  std::string describe() const;  // e.g. "the rings of radius 0.032 m", "the box of 0.06 x 0.06 m"
+};
+BoxSection section(const ShearBoxConfig& c);
+
+// Wall indices of the rig inside the System. A square or rectangular box's rings have four flat faces
+// each: the face at -x holds the ring's index, its other three (+x, -y, +y) follow rig::count, the lower
+// ring's first (parts_faces).
 namespace rig {
 enum Wall : int { base = 0, lower_ring, lower_rim, upper_ring, upper_rim, disk, count };
+inline constexpr int extra_faces = 3;
 }
+// Calls f(index) for every wall of one part of the rig (a ring's faces, or any other part's one wall).
+template <class F>
+void each_wall_of(const System& s, rig::Wall part, F&& f) {
+  f(static_cast<std::size_t>(part));
+  if (s.walls.size() == rig::count || (part != rig::lower_ring && part != rig::upper_ring)) return;
+  const std::size_t first = rig::count + (part == rig::lower_ring ? 0 : rig::extra_faces);
+  for (std::size_t k = first; k < first + rig::extra_faces; ++k) f(k);
+}
+// The force the particles exert on one part of the rig (the sum over its walls).
+Vec3 part_force(const System& s, rig::Wall part);
 
 // frictionless_deposition tops the bed up with the missing solid until the rings hold the target porosity
 // within this, in at most this many rounds (each settled like the first).
@@ -105,7 +137,7 @@ struct SampleReport {
   std::size_t particles = 0;
   double solid_volume_m3 = 0.0;
   double bed_height_m = 0.0;  // top of the highest sphere after settling
-  double porosity = 0.0;      // 1 - V_solid / (pi R_box^2 bed_height)
+  double porosity = 0.0;      // 1 - V_solid / (section area x bed_height)
   double porosity_in_rings = 0.0;  // ring_region_porosity over both rings (the paper's Table 1 quantity)
   double porosity_lower_ring = 0.0;  // the same over the lower ring: the bed's own density, below its surface
   double settle_time_s = 0.0, damped_time_s = 0.0, final_max_speed = 0.0;
@@ -116,11 +148,11 @@ struct SampleReport {
   std::size_t bonds_formed = 0;
 };
 
-// Porosity of the cylinder r <= radius, 0 <= z <= height: 1 - (solid inside it) / (pi radius^2 height),
+// Porosity of the rings' prism of cross-section area A, 0 <= z <= height: 1 - (solid inside it) / (A height),
 // each sphere cut by the planes z = 0 and z = height counted by its part inside (spherical caps,
-// V_cap(a) = pi a^2 (3 r - a) / 3). The spheres are taken to lie inside the radius (the rings hold
+// V_cap(a) = pi a^2 (3 r - a) / 3). The spheres are taken to lie inside the section (the rings hold
 // them; their small wall overlaps are not subtracted).
-double ring_region_porosity(const Particles& p, double radius, double height);
+double ring_region_porosity(const Particles& p, double section_area, double height);
 
 // The run stopped because it was asked to (e.g. SIGINT), at a consistent point and after its checkpoint.
 struct Interrupted : std::runtime_error {

@@ -76,15 +76,25 @@ std::vector<Parameter> make_table() {
   const Stage S = Stage::sample, T = Stage::test, R = Stage::series;
   std::vector<Parameter> t;
   // [geometry]
+  t.push_back(choice("geometry", "shape", {"cylinder", "square", "rectangle"}, S,
+                     "the rings' cross-section: \"cylinder\" (box_radius; the paper's box), \"square\" (box_length) "
+                     "or \"rectangle\" (box_length along the shear by box_width)",
+                     [](auto& c) -> auto& { return c.box.shape; }));
   t.push_back(number("geometry", "box_radius", "m", open_closed(0, 1), S,
-                     "inner radius of both rings (lab box: 64 mm diameter)", [](auto& c) -> auto& { return c.box.box_radius; }));
+                     "cylinder: inner radius of both rings (lab box: 64 mm diameter)", [](auto& c) -> auto& { return c.box.box_radius; }));
+  t.push_back(number("geometry", "box_length", "m", open_closed(0, 1), S,
+                     "square and rectangle: inner side along the shear direction (square: both sides; BS 1377-7 60 or 100 mm)",
+                     [](auto& c) -> auto& { return c.box.box_length; }));
+  t.push_back(number("geometry", "box_width", "m", open_closed(0, 1), S,
+                     "rectangle: inner side across the shear direction",
+                     [](auto& c) -> auto& { return c.box.box_width; }));
   t.push_back(number("geometry", "ring_height", "m", open_closed(0, 1), S,
                      "height of each ring; the shear plane is at this height", [](auto& c) -> auto& { return c.box.ring_height; }));
   t.push_back(number("geometry", "rim_width", "m", open_closed(0, 1), S,
-                     "radial width of the rim flanges at the shear plane (> shear_distance + 2 radius_max)",
+                     "width of the rim flanges around the rings at the shear plane (> shear_distance + 2 radius_max)",
                      [](auto& c) -> auto& { return c.box.rim_width; }));
   t.push_back(number("geometry", "disk_clearance", "m", open_closed(0, 1), S,
-                     "loading-disk radius = box_radius - disk_clearance (< radius_min)",
+                     "gap between the loading disk and the rings (< radius_min)",
                      [](auto& c) -> auto& { return c.box.disk_clearance; }));
   t.push_back(choice("geometry", "disk_face", {"plate", "spheres"}, T,
                      "the loading disk's face: a smooth rigid plate (\"plate\"), or the plate faced with one hexagonal "
@@ -233,10 +243,16 @@ std::vector<Parameter> make_table() {
     t.push_back(p);
   }
   t.push_back(integer("series", "seeds", 1, 100, R, "packings per load: seed, seed + 1, ...", [](auto& c) -> auto& { return c.seeds; }));
-  t.push_back(choice("series", "area", {"d64", "d60", "box"}, R,
-                     "Mohr-Coulomb shear area: \"d64\" (the stated box), \"d60\" (what the paper's Table 3 implies) or "
-                     "\"box\" (pi geometry.box_radius^2)",
-                     [](auto& c) -> auto& { return c.area; }));
+  {
+    // A square or rectangular box has one shear area, its section: the key reads "box" for these shapes.
+    Parameter p = choice("series", "area", {"d64", "d60", "box"}, R,
+                         "Mohr-Coulomb shear area: \"d64\" (the stated box), \"d60\" (what the paper's Table 3 implies) or "
+                         "\"box\" (the box's section, pi box_radius^2; a square or rectangle always uses its section, its sides' "
+                         "product: \"d64\" becomes \"box\" and \"d60\" is refused)",
+                         [](auto& c) -> auto& { return c.area; });
+    p.get = [](const C& c) { return Value(c.box.shape == "cylinder" ? c.area : std::string("box")); };
+    t.push_back(p);
+  }
   t.push_back(integer("series", "peak_window", 1, 1000, R, "records in the centred moving average that defines the primary peak",
                       [](auto& c) -> auto& { return c.peak_window; }));
   t.push_back(integer("series", "threads", 1, 64, R, "threads in all: tests run in parallel, one thread each",

@@ -110,6 +110,15 @@ SeriesConfig read_series(const toml::table& root) {
     p.set(c, v);
   }
   ShearBoxConfig& b = c.box;
+  // A square or rectangular box's shear area is its own section ("box"). "d64", the default (the paper's
+  // stated box), yields to it; "d60", a choice for the paper's cylinder only, is refused.
+  if (b.shape != "cylinder") {
+    if (c.area == "d60")
+      throw ConfigError("series.area = \"d60\" is not allowed with geometry.shape = \"" + b.shape +
+                        "\": it is the area the paper's Table 3 implies for its cylinder; a " + b.shape +
+                        " box's shear area is its section (\"box\", which \"d64\", the default, becomes)");
+    c.area = "box";
+  }
   try {
     validate(b);
   } catch (const std::invalid_argument& e) {
@@ -138,7 +147,7 @@ void check_loads(const SeriesConfig& c, const std::vector<double>& loads, const 
   // a wall overlap of 30 % of their radius (beyond that the Hertz law is far outside its range).
   const double r = b.radius_max, Estar = b.soil.young_modulus / (1 - b.soil.poisson_ratio * b.soil.poisson_ratio);
   const double per_sphere = 4.0 / 3.0 * Estar * std::sqrt(r) * std::pow(0.3 * r, 1.5);
-  const double spheres_under_disk = b.box_radius * b.box_radius / (b.radius_max * b.radius_max);
+  const double spheres_under_disk = section(b).area() / (pi * b.radius_max * b.radius_max);
   for (double load : loads)
     if (load > per_sphere * spheres_under_disk)
       throw ConfigError(what + ": " + format_number(load) + " N is more than the disk can apply to this bed (about " +
@@ -151,7 +160,7 @@ RunEstimate estimate_run(const SeriesConfig& c) {
   const double a = b.radius_min, r = b.radius_max;
   const double mean_r3 = a == r || b.size_distribution != "uniform_radius" ? 0.5 * (a * a * a + r * r * r)
                                                                           : (std::pow(r, 4) - std::pow(a, 4)) / (4 * (r - a));
-  const double solid = (1 - b.fill_porosity) * pi * b.box_radius * b.box_radius * 2 * b.ring_height;
+  const double solid = (1 - b.fill_porosity) * section(b).area() * 2 * b.ring_height;
   RunEstimate e;
   e.particles = solid / (4.0 / 3.0 * pi * mean_r3);
   // At most: one settling, and for frictionless deposition each top-up round and the settling with friction.
@@ -175,7 +184,7 @@ void check_run_size(const SeriesConfig& c, bool force) {
                       format_number(std::round(e.memory_bytes / (1 << 20))) + " MiB and " +
                       format_number(std::round(e.run_time_s)) + " s; the guard refuses more than " +
                       format_number(max_memory_bytes / (1 << 20)) + " MiB or " + format_number(max_run_time_s) +
-                      " s (check geometry.box_radius, geometry.ring_height and the particle radii; --force runs it)");
+                      " s (check geometry.box_radius or box_length, geometry.ring_height and the particle radii; --force runs it)");
 }
 
 std::string to_toml(const SeriesConfig& c) { return document(c, "# resolved configuration of this run\n"); }
@@ -188,6 +197,7 @@ SeriesConfig load_series(const std::string& file, const std::vector<std::string>
 }
 
 double shear_area(const SeriesConfig& c) {
+  if (c.box.shape != "cylinder") return section(c.box).area();
   if (c.area == "box") return analysis::circle_area(2.0 * c.box.box_radius);
   return analysis::circle_area(c.area == "d60" ? 0.060 : 0.064);
 }

@@ -23,7 +23,8 @@ constexpr char test_magic[] = "SHEARBOX-TEST\0\0";  // same length as the sample
 // 4: the sample report and the bond breaks field by field (no padding bytes in the file), the report
 // with the porosity in the rings and the settling after friction is restored.
 // 5: rolling resistance is the pair materials' (sphere-sphere and sphere-wall), not a setting.
-constexpr std::uint32_t version = 5;
+// 6: the box's shape (cylinder, square, rectangle) and rectangular walls.
+constexpr std::uint32_t version = 6;
 
 std::uint32_t crc32_of(const char* data, std::size_t n) {
   uLong crc = crc32(0L, Z_NULL, 0);
@@ -198,6 +199,8 @@ struct StateCodec {
       w.pod(wl.r_inner);
       w.pod(wl.r_outer);
       w.pod(wl.height);
+      w.pod(wl.u);
+      for (double v : {wl.half_u, wl.half_v, wl.hole_u, wl.hole_v}) w.pod(v);
       w.pod(wl.velocity);
       w.pod(wl.material);
       w.pod(wl.force);
@@ -281,6 +284,8 @@ struct StateCodec {
       wl.r_inner = r.pod<double>();
       wl.r_outer = r.pod<double>();
       wl.height = r.pod<double>();
+      wl.u = r.pod<Vec3>();
+      for (double* v : {&wl.half_u, &wl.half_v, &wl.hole_u, &wl.hole_v}) *v = r.pod<double>();
       wl.velocity = r.pod<Vec3>();
       wl.material = r.pod<int>();
       wl.force = r.pod<Vec3>();
@@ -319,13 +324,13 @@ struct StateCodec {
 
 // The configuration of a shear box, field by field and bit for bit (a text round trip would not keep
 // E, which the TOML gives through G). A field added to ShearBoxConfig changes its size: add it here.
-static_assert(sizeof(ShearBoxConfig) == 552 && sizeof(Material) == 56 && sizeof(BondParams) == 48 &&
+static_assert(sizeof(ShearBoxConfig) == 600 && sizeof(Material) == 56 && sizeof(BondParams) == 48 &&
                   sizeof(ShearBoxConfig::Extensions) == 40,
               "ShearBoxConfig changed: encode and decode the new field in encode_config and decode_config");
 namespace {
 template <class F>
 void each_number(ShearBoxConfig& c, F&& f) {  // every double of the configuration, in one fixed order
-  for (double* v : {&c.box_radius, &c.ring_height, &c.rim_width, &c.disk_clearance, &c.disk_sphere_radius,
+  for (double* v : {&c.box_radius, &c.box_length, &c.box_width, &c.ring_height, &c.rim_width, &c.disk_clearance, &c.disk_sphere_radius,
                     &c.sleeve_height, &c.radius_min, &c.radius_max, &c.contact_radius_factor, &c.fill_porosity,
                     &c.fill_height, &c.soil.young_modulus, &c.soil.poisson_ratio, &c.soil.density, &c.restitution,
                     &c.friction_particle, &c.friction_wall, &c.bond.normal_stiffness, &c.bond.shear_stiffness,
@@ -343,7 +348,7 @@ void each_number(ShearBoxConfig& c, F&& f) {  // every double of the configurati
 std::string encode_config(const ShearBoxConfig& config) {
   ShearBoxConfig c = config;
   Writer w;
-  for (const std::string* t : {&c.disk_face, &c.size_distribution, &c.preparation, &c.soil.name, &c.law, &c.bond_stage})
+  for (const std::string* t : {&c.shape, &c.disk_face, &c.size_distribution, &c.preparation, &c.soil.name, &c.law, &c.bond_stage})
     w.str(*t);
   w.pod(c.seed);
   w.pod(c.tensile);
@@ -359,7 +364,7 @@ ShearBoxConfig decode_config(std::string bytes, const std::string& origin) {
   r.data = std::move(bytes);
   r.path = origin;
   ShearBoxConfig c;
-  for (std::string* t : {&c.disk_face, &c.size_distribution, &c.preparation, &c.soil.name, &c.law, &c.bond_stage})
+  for (std::string* t : {&c.shape, &c.disk_face, &c.size_distribution, &c.preparation, &c.soil.name, &c.law, &c.bond_stage})
     *t = r.str();
   c.seed = r.pod<unsigned>();
   c.tensile = r.pod<TensileDamping>();

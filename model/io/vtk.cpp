@@ -189,6 +189,26 @@ void write_walls_vtp(const std::string& path, const System& s) {
       }
       case WallShape::annulus: band(ring(wall.r_inner, 0.0), ring(wall.r_outer, 0.0)); break;
       case WallShape::cylinder_inner: band(ring(wall.r_outer, 0.0), ring(wall.r_outer, wall.height)); break;
+      case WallShape::rectangle: {  // the outer rectangle, and the frame around the hole as four quads
+        const Vec3 ru = wall.u, rv = wall.axis.cross(wall.u);
+        auto corners = [&](double a, double b) {
+          const auto f = static_cast<std::int64_t>(pts.size());
+          for (auto [i, j] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) pts.push_back(wall.origin + ru * (i * a) + rv * (j * b));
+          return f;
+        };
+        const auto outer = corners(wall.half_u, wall.half_v);
+        if (wall.hole_u > 0.0 && wall.hole_v > 0.0) {
+          const auto inner = corners(wall.hole_u, wall.hole_v);
+          for (int k = 0; k < 4; ++k) {
+            polys.push_back({outer + k, outer + (k + 1) % 4, inner + (k + 1) % 4, inner + k});
+            wall_id.push_back(static_cast<std::int32_t>(w));
+          }
+        } else {
+          polys.push_back({outer, outer + 1, outer + 2, outer + 3});
+          wall_id.push_back(static_cast<std::int32_t>(w));
+        }
+        break;
+      }
     }
   }
   PolyData o(counts(pts.size(), "NumberOfPolys", polys.size()));

@@ -39,6 +39,23 @@ Vec3 closest_on_ring(const Wall& w, const Vec3& x) {
   const double clamped = std::clamp(rho, w.r_inner, w.r_outer);
   return w.origin + in_plane * (clamped / rho);
 }
+
+// Closest point of the rectangle less its hole: outside the outer rectangle, the point clamped onto it;
+// inside the hole, the nearer of the hole's edges (each coordinate clamped to the hole's sides); else
+// the point's projection onto the plane.
+Vec3 closest_on_rectangle(const Wall& w, const Vec3& x) {
+  const Vec3 rel = x - w.origin;
+  const Vec3 v = w.axis.cross(w.u);
+  double s = std::clamp(rel.dot(w.u), -w.half_u, w.half_u), t = std::clamp(rel.dot(v), -w.half_v, w.half_v);
+  const double gap_u = w.hole_u - std::abs(s), gap_v = w.hole_v - std::abs(t);
+  if (gap_u > 0.0 && gap_v > 0.0) {  // in the hole: out to its nearer edge
+    if (gap_u <= gap_v)
+      s = std::copysign(w.hole_u, s);
+    else
+      t = std::copysign(w.hole_v, t);
+  }
+  return w.origin + w.u * s + v * t;
+}
 }  // namespace
 
 Wall make_plane(std::string name, const Vec3& point, const Vec3& normal, int material) {
@@ -78,6 +95,20 @@ Wall make_cylinder(std::string name, const Vec3& base_centre, const Vec3& axis, 
   return w;
 }
 
+Wall make_rectangle(std::string name, const Vec3& centre, const Vec3& normal, const Vec3& u, double half_u,
+                    double half_v, int material, double hole_u, double hole_v) {
+  if (!(half_u > 0.0 && half_v > 0.0 && hole_u >= 0.0 && hole_v >= 0.0 && hole_u < half_u && hole_v < half_v))
+    throw std::invalid_argument("rectangle needs half sides > 0 and a hole (>= 0) smaller than them");
+  Wall w = make_plane(std::move(name), centre, normal, material);
+  w.shape = WallShape::rectangle;
+  w.u = unit(u - w.axis * u.dot(w.axis));
+  w.half_u = half_u;
+  w.half_v = half_v;
+  w.hole_u = hole_u;
+  w.hole_v = hole_v;
+  return w;
+}
+
 bool touch(const Wall& w, const Vec3& x, double r, WallTouch& out) {
   switch (w.shape) {
     case WallShape::plane: {
@@ -90,6 +121,8 @@ bool touch(const Wall& w, const Vec3& x, double r, WallTouch& out) {
     case WallShape::disc:
     case WallShape::annulus:
       return from_closest_point(x, closest_on_ring(w, x), r, out);
+    case WallShape::rectangle:
+      return from_closest_point(x, closest_on_rectangle(w, x), r, out);
     case WallShape::cylinder_inner: {
       const Vec3 rel = x - w.origin;
       const double axial = rel.dot(w.axis);

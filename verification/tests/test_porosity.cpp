@@ -18,21 +18,21 @@ double solid_of(double porosity, double R, double H) { return (1.0 - porosity) *
 
 TEST_CASE("porosity of the rings: a sphere wholly inside counts whole", "[verification]") {
   const double R = 0.02, H = 0.03, r = 0.004;
-  const double phi = dem::ring_region_porosity(one_sphere(0.015, r), R, H);
+  const double phi = dem::ring_region_porosity(one_sphere(0.015, r), pi * R * R, H);
   CHECK(solid_of(phi, R, H) == Approx(4.0 / 3.0 * pi * r * r * r).epsilon(1e-12));
 }
 
 TEST_CASE("porosity of the rings: a sphere cut by the top plane counts by its part below it", "[verification]") {
   const double R = 0.02, H = 0.03, r = 0.004;
   // Centre on the plane: half. (Counting spheres by their centre gives all or nothing.)
-  CHECK(solid_of(dem::ring_region_porosity(one_sphere(H, r), R, H), R, H) ==
+  CHECK(solid_of(dem::ring_region_porosity(one_sphere(H, r), pi * R * R, H), R, H) ==
         Approx(2.0 / 3.0 * pi * r * r * r).epsilon(1e-12));
   // Centre r/2 below the plane: the cap above has a = r/2, volume 5 pi r^3 / 24, so 27 pi r^3 / 24 is inside.
   // (Taking the cap instead of its complement gives 5/24.)
-  CHECK(solid_of(dem::ring_region_porosity(one_sphere(H - 0.5 * r, r), R, H), R, H) ==
+  CHECK(solid_of(dem::ring_region_porosity(one_sphere(H - 0.5 * r, r), pi * R * R, H), R, H) ==
         Approx(27.0 / 24.0 * pi * r * r * r).epsilon(1e-12));
   // Wholly above: nothing.
-  CHECK(dem::ring_region_porosity(one_sphere(H + 1.01 * r, r), R, H) == 1.0);
+  CHECK(dem::ring_region_porosity(one_sphere(H + 1.01 * r, r), pi * R * R, H) == 1.0);
 }
 
 TEST_CASE("porosity of the rings: the base plane cuts too", "[verification]") {
@@ -40,5 +40,5 @@ TEST_CASE("porosity of the rings: the base plane cuts too", "[verification]") {
   // (A region cut only at its top would count the whole sphere.)
   const double R = 0.02, H = 0.03, r = 0.004, a = 0.7 * r;
   const double inside = 4.0 / 3.0 * pi * r * r * r - pi * a * a * (3.0 * r - a) / 3.0;
-  CHECK(solid_of(dem::ring_region_porosity(one_sphere(0.3 * r, r), R, H), R, H) == Approx(inside).epsilon(1e-12));
+  CHECK(solid_of(dem::ring_region_porosity(one_sphere(0.3 * r, r), pi * R * R, H), R, H) == Approx(inside).epsilon(1e-12));
 }

@@ -56,6 +56,50 @@ TEST_CASE("inner cylinder: lateral surface and its rims", "[verification]") {
   CHECK(t.overlap == Approx(0.005 - std::sqrt(0.002 * 0.002 + 0.002 * 0.002)));
 }
 
+TEST_CASE("rectangle: face, edges, corner, and a tilted in-plane direction", "[verification]") {
+  // A face of a square box: x = 0.03, |y| <= 0.03 (u), |z - 0.01| <= 0.01 (v = axis x u = z).
+  const Wall w = make_rectangle("face", Vec3(0.03, 0, 0.01), Vec3(1, 0, 0), Vec3(0, 1, 0), 0.03, 0.01, 0);
+  WallTouch t;
+  REQUIRE(touch(w, Vec3(0.026, 0.02, 0.005), 0.005, t));  // over the face, from inside the box
+  CHECK(t.overlap == Approx(0.001));
+  CHECK(t.n.x() == Approx(1.0));
+  // Beyond the top edge (z = 0.02): the edge point is the closest (a face taken as an infinite plane
+  // would give overlap 0.002 here; one with u and v swapped would not reach the edge at 0.02).
+  REQUIRE(touch(w, Vec3(0.027, 0.0, 0.023), 0.005, t));
+  CHECK(t.overlap == Approx(0.005 - std::sqrt(0.003 * 0.003 + 0.003 * 0.003)));
+  // Off the corner (y = 0.03, z = 0.02), diagonally: distance sqrt(3) 0.002.
+  REQUIRE(touch(w, Vec3(0.028, 0.032, 0.022), 0.005, t));
+  CHECK(t.overlap == Approx(0.005 - std::sqrt(3.0) * 0.002));
+  CHECK_FALSE(touch(w, Vec3(0.026, 0.036, 0.01), 0.005, t));  // beside the face, past its side
+  // In-plane direction given off the plane: only its part in the plane counts.
+  const Wall tilted = make_rectangle("t", Vec3(0, 0, 0), Vec3(0, 0, 1), Vec3(1, 0, 5), 0.02, 0.01, 0);
+  CHECK(tilted.u.isApprox(Vec3(1, 0, 0)));
+  CHECK(touch(tilted, Vec3(0.019, 0.0, 0.003), 0.005, t));
+  CHECK_FALSE(touch(tilted, Vec3(0.0, 0.019, 0.0), 0.005, t));  // beyond half_v = 0.01 along y
+  CHECK_THROWS_AS(make_rectangle("bad", Vec3(0, 0, 0), Vec3(0, 0, 1), Vec3(1, 0, 0), 0.02, 0.01, 0, 0.03, 0.005),
+                  std::invalid_argument);
+}
+
+TEST_CASE("rectangle with a hole: a rim frame whose opening is free and whose inner edges are walls",
+          "[verification]") {
+  // The rim of a 60 x 40 mm box at z = 0.0127: opening |x| < 0.03, |y| < 0.02, frame out to 0.05 x 0.04.
+  const Wall w =
+      make_rectangle("rim", Vec3(0, 0, 0.0127), Vec3(0, 0, 1), Vec3(1, 0, 0), 0.05, 0.04, 0, 0.03, 0.02);
+  WallTouch t;
+  CHECK_FALSE(touch(w, Vec3(0.0, 0.0, 0.0127), 0.005, t));  // in the opening, far from its edges
+  // 3 mm inside the edge x = 0.03, nearer it than y = 0.02: the edge x = 0.03 pushes back along -x.
+  REQUIRE(touch(w, Vec3(0.027, 0.0, 0.0127), 0.005, t));
+  CHECK(t.overlap == Approx(0.002));
+  CHECK(t.n.x() == Approx(1.0));
+  // Nearer the long edge y = 0.02 (gap 0.002 against 0.004 to x = 0.03): that edge, not the other.
+  REQUIRE(touch(w, Vec3(0.026, 0.018, 0.0127), 0.005, t));
+  CHECK(t.overlap == Approx(0.003));
+  CHECK(t.n.y() == Approx(1.0));
+  REQUIRE(touch(w, Vec3(0.04, 0.0, 0.0167), 0.005, t));  // above the frame
+  CHECK(t.overlap == Approx(0.001));
+  CHECK(t.n.z() == Approx(-1.0));
+}
+
 TEST_CASE("a moving wall drags a resting sphere through friction", "[verification]") {
   System s;
   const int m = s.materials.add({"a", 1e7, 0.3, 2000.0});
