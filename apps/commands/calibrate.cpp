@@ -39,7 +39,8 @@ Runner add_calibrate(CLI::App& app) {
   auto o = std::make_shared<dem::runs::CalibrateOptions>();
   CLI::App* sub = app.add_subcommand("calibrate", "Calibrate the bond model to measured direct shear data (paper's steps 1-5)");
   auto* measured = sub->add_option("--measured", o->measured,
-                                   "CSV: normal_load_N,peak_shear_force_N or normal_load_N,displacement_m,shear_force_N[,dilation_m]");
+                                   "CSV: normal_load_N,peak_shear_force_N or normal_load_N,displacement_m,shear_force_N[,dilation_m] "
+                                   "(units in the header: docs/user-guide.md); several files (e.g. one per load) make one data set");
   sub->add_option("--resume", o->resume,
                   "Continue the calibration whose --out was DIR (its command.json); finished tests are not rerun")
       ->excludes(measured);

@@ -38,7 +38,8 @@ Runner add_diagnose(CLI::App& app) {
   auto o = std::make_shared<dem::runs::DiagnoseOptions>();
   CLI::App* sub =
       app.add_subcommand("diagnose", "Find which catalogue effect the base model misses in measured curves, and the gain");
-  sub->add_option("--measured", o->measured, "Training curves CSV: normal_load_N,displacement_m,shear_force_N[,dilation_m]")
+  sub->add_option("--measured", o->measured, "Training curves CSV: normal_load_N,displacement_m,shear_force_N[,dilation_m]; several files (e.g. one "
+                  "per load) make one data set")
       ->required();
   sub->add_option("--check", o->check,
                   "Held-out curves CSV, one load or more (the gain is measured on them; default leave-one-load-out)");

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 
 #include "core/text.hpp"
 
@@ -205,6 +206,54 @@ MeasuredData read_measured(const std::string& path, std::size_t min_loads, doubl
   if (!in) throw MeasuredDataError("cannot read the measured-data file " + path);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return parse_measured(text, path, min_loads, area_m2);
+}
+
+std::string joined(const std::vector<std::string>& paths) {
+  std::string s;
+  for (const auto& p : paths) s += (s.empty() ? "" : " ") + p;
+  return s;
+}
+
+MeasuredData read_measured(const std::vector<std::string>& paths, std::size_t min_loads, double area_m2) {
+  if (paths.empty()) throw MeasuredDataError("no measured-data file given");
+  if (paths.size() == 1) return read_measured(paths.front(), min_loads, area_m2);
+  // Each file holds one load or more; the loads of all files together make the data set.
+  std::vector<MeasuredData> parts;
+  for (const auto& p : paths) parts.push_back(read_measured(p, 1, area_m2));
+  for (std::size_t f = 1; f < parts.size(); ++f)
+    if (parts[f].has_curves != parts[0].has_curves || parts[f].has_dilation != parts[0].has_dilation)
+      throw MeasuredDataError(paths[f] + " holds " + (parts[f].has_curves ? "curves" : "peaks") +
+                              (parts[f].has_dilation ? " with dilation" : "") + ", " + paths[0] + " " +
+                              (parts[0].has_curves ? "curves" : "peaks") + (parts[0].has_dilation ? " with dilation" : "") +
+                              ": the files of one data set must hold the same columns");
+  struct Row {
+    double load, peak;
+    std::size_t file, index;
+  };
+  std::vector<Row> rows;
+  for (std::size_t f = 0; f < parts.size(); ++f)
+    for (std::size_t k = 0; k < parts[f].normal_loads_N.size(); ++k)
+      rows.push_back({parts[f].normal_loads_N[k], parts[f].peak_shear_force_N[k], f, k});
+  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.load < b.load; });
+  MeasuredData d;
+  d.has_curves = parts[0].has_curves;
+  d.has_dilation = parts[0].has_dilation;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (k > 0 && rows[k].load == rows[k - 1].load) {
+      std::ostringstream o;
+      o << "normal load " << rows[k].load << " N is in " << paths[rows[k - 1].file] << " and in " << paths[rows[k].file]
+        << ": each load is one test, in one file";
+      throw MeasuredDataError(o.str());
+    }
+    d.normal_loads_N.push_back(rows[k].load);
+    d.peak_shear_force_N.push_back(rows[k].peak);
+    if (d.has_curves) d.curves.push_back(parts[rows[k].file].curves[rows[k].index]);
+  }
+  if (d.normal_loads_N.size() < min_loads)
+    throw MeasuredDataError(joined(paths) + ": " + std::to_string(d.normal_loads_N.size()) +
+                            " normal load(s) in all; a Mohr-Coulomb fit and a calibration need at least " +
+                            std::to_string(min_loads));
+  return d;
 }
 
 }  // namespace dem::io

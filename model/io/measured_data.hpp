@@ -39,5 +39,11 @@ struct MeasuredData {
 MeasuredData parse_measured(std::string_view text, const std::string& name, std::size_t min_loads = 2,
                             double area_m2 = 0.0);
 MeasuredData read_measured(const std::string& path, std::size_t min_loads = 2, double area_m2 = 0.0);
+// Several files of one data set (e.g. one file per load): each read as above with at least one load, all
+// with the same columns; their loads, each in one file only, together in increasing order, at least
+// min_loads of them. One path is read_measured(path).
+MeasuredData read_measured(const std::vector<std::string>& paths, std::size_t min_loads = 2, double area_m2 = 0.0);
+// The paths as a command line gives them (space-separated), for messages and reports.
+std::string joined(const std::vector<std::string>& paths);
 
 }  // namespace dem::io

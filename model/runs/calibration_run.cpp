@@ -41,10 +41,11 @@ void command_fields(CalibrateOptions& o, Visit&& visit) {
 }
 
 json command_json(CalibrateOptions o) {  // the paths made absolute
-  o.measured = fs::absolute(o.measured).string();
+  for (auto& m : o.measured) m = fs::absolute(m).string();
   if (!o.config.empty()) o.config = fs::absolute(o.config).string();
   json j = json::object();
   command_fields(o, [&](const char* key, const auto& field) { j[key] = field; });
+  if (o.measured.size() == 1) j["measured"] = o.measured.front();  // one file: a string, as before several were read
   return j;
 }
 
@@ -53,8 +54,9 @@ void read_command(const fs::path& dir, CalibrateOptions& o) {
   const fs::path file = dir / "command.json";
   std::ifstream in(file);
   if (!in) throw io::ConfigError("--resume " + dir.string() + ": no command.json there (was it a --out of calibrate?)");
-  const json j = json::parse(in, nullptr, false);
+  json j = json::parse(in, nullptr, false);
   if (j.is_discarded() || !j.is_object()) throw io::ConfigError(file.string() + " is not a JSON object");
+  if (j.contains("measured") && j["measured"].is_string()) j["measured"] = json::array({j["measured"]});
   command_fields(o, [&](const char* key, auto& field) {
     if (!j.contains(key)) return;
     try {
@@ -137,7 +139,7 @@ CalibrationRun run_calibration(CalibrateOptions o, const std::atomic<bool>* stop
     }
     const io::SeriesConfig cfg = io::load_series(o.config, o.sets);
     const auto data = io::read_measured(o.measured, 2, io::shear_area(cfg));  // stresses on the series' area
-    io::check_measured(data, cfg, o.measured);
+    io::check_measured(data, cfg, io::joined(o.measured));
     const calibration::Measured m = io::to_measured(data);
     if (o.packings < 1 || o.packings > 20)
       throw io::ConfigError("--packings " + std::to_string(o.packings) + " is not allowed: 1 ... 20");
@@ -147,7 +149,7 @@ CalibrationRun run_calibration(CalibrateOptions o, const std::atomic<bool>* stop
       throw io::ConfigError("--bond-strength " + o.bond_strength + " is not allowed: cohesion or configured");
     if (o.fit == "one_load" && o.fit_load != 0.0 &&
         std::find(m.normal_loads_N.begin(), m.normal_loads_N.end(), o.fit_load) == m.normal_loads_N.end())
-      throw io::ConfigError("--fit-load " + io::format_number(o.fit_load) + " is not a load of " + o.measured);
+      throw io::ConfigError("--fit-load " + io::format_number(o.fit_load) + " is not a load of " + io::joined(o.measured));
     io::SeriesConfig probe = cfg;  // one probe's tests: every measured load on every packing
     probe.normal_loads = m.normal_loads_N;
     probe.seeds = o.packings;

@@ -18,7 +18,8 @@ namespace dem::runs {
 
 // The options of `shearbox calibrate` (its command.json holds the ones marked *).
 struct CalibrateOptions {
-  std::string measured, config;                               // * --measured, --config
+  std::vector<std::string> measured;                          // * --measured (one file or several)
+  std::string config;                                         // * --config
   std::vector<std::string> sets;                              // * --set
   std::string fit = "least_squares", bond_strength = "cohesion";  // * --fit, --bond-strength
   double fit_load = 0.0;                                      // * --fit-load

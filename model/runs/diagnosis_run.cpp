@@ -37,7 +37,7 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
       throw io::ConfigError("--json " + o.json_out + ": the folder " + parent.string() + " does not exist");
     cfg = io::load_series(o.config, o.sets);
     const auto train_data = io::read_measured(o.measured, 2, io::shear_area(cfg));  // stresses on the series' area
-    io::check_measured(train_data, cfg, o.measured);
+    io::check_measured(train_data, cfg, io::joined(o.measured));
     train = io::to_measured(train_data);
     if (!o.check.empty()) {
       const auto check_data = io::read_measured(o.check, 1, io::shear_area(cfg));  // held out: predicted, never fitted
@@ -106,7 +106,7 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
   fs::path stem = fs::path(o.json_out);
   stem.replace_extension("");
   std::ostringstream rep;
-  rep << "shearbox diagnose --measured " << o.measured << (o.check.empty() ? "" : " --check " + o.check) << "\n\n";
+  rep << "shearbox diagnose --measured " << io::joined(o.measured) << (o.check.empty() ? "" : " --check " + o.check) << "\n\n";
   rep << "Base model against the data (residual = measured - base mean of " << opt.seeds.size() << " packings)\n";
   rep << "   N [N]   rmse [N]   mean [N]   floor [N]   by range: first / second / last third [N]\n";
   char line[256];

@@ -14,7 +14,8 @@
 namespace dem::runs {
 
 struct DiagnoseOptions {
-  std::string measured, check, config, json_out, work;  // --measured, --check, --config, --json, --work
+  std::vector<std::string> measured;                 // --measured (one file or several)
+  std::string check, config, json_out, work;  // --check, --config, --json, --work
   std::vector<std::string> sets;                        // --set
   int packings = 4;                                     // --packings
   bool force = false;                                   // --force

@@ -95,3 +95,42 @@ TEST_CASE("measured data in laboratory units: kPa and mm become N and m with the
   CHECK_THROWS_WITH(dem::io::parse_measured("normal_stress_kPa,peak_shear_stress_kPa\n55,30\n111,50\n", "s.csv"),
                     Catch::Contains("s.csv:1: column normal_stress_kPa is a stress; its force needs the shear area"));
 }
+
+TEST_CASE("measured data in several files: one file per load makes one data set, in load order", "[verification]") {
+  const fs::path dir = fs::temp_directory_path() / "shearbox_measured_files";
+  fs::create_directories(dir);
+  auto write = [&](const char* name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::binary) << text;
+    return (dir / name).string();
+  };
+  const double area = 0.06 * 0.06;
+  // Given out of load order, in different units: the set is sorted by load and each curve kept whole
+  // (a merge that sorted the loads but not their curves would pair 111 kPa with the 55.5 kPa curve).
+  const auto high = write("high.csv", "# stage 2\nnormal_stress_kPa,displacement_mm,shear_stress_kPa\n"
+                                      "111,0,0\n111,0.5,35\n111,1.0,51\n");
+  const auto low = write("low.csv", "normal_load_N,displacement_m,shear_force_N\n199.8,0,0\n199.8,5e-4,72\n199.8,1e-3,101\n");
+  const auto d = dem::io::read_measured(std::vector<std::string>{high, low}, 2, area);
+  REQUIRE(d.curves.size() == 2);
+  CHECK(d.normal_loads_N[0] == 199.8);
+  CHECK(d.normal_loads_N[1] == Approx(111e3 * area).epsilon(1e-15));
+  CHECK(d.curves[0].normal_load_N == 199.8);
+  CHECK(d.curves[0].shear_force_N[2] == 101.0);
+  CHECK(d.peak_shear_force_N[1] == Approx(51e3 * area).epsilon(1e-15));
+  // One file alone is one load: too few to fit, enough to hold out.
+  CHECK_THROWS_WITH(dem::io::read_measured(std::vector<std::string>{low}, 2, area), Catch::Contains("1 normal load(s)"));
+  CHECK(dem::io::read_measured(std::vector<std::string>{low}, 1, area).curves.size() == 1);
+  // The same load in two files, peaks beside curves, and a file of dilation beside one without: refused by name.
+  const auto again = write("again.csv", "normal_load_N,displacement_m,shear_force_N\n199.8,0,0\n199.8,5e-4,70\n199.8,1e-3,99\n");
+  CHECK_THROWS_WITH(dem::io::read_measured(std::vector<std::string>{low, again}, 2, area),
+                    Catch::Contains("normal load 199.8 N is in " + low + " and in " + again));
+  const auto peaks = write("peaks.csv", "normal_load_N,peak_shear_force_N\n400,200\n");
+  CHECK_THROWS_WITH(dem::io::read_measured(std::vector<std::string>{low, peaks}, 2, area),
+                    Catch::Contains(peaks + " holds peaks, " + low + " curves"));
+  const auto dil = write("dil.csv", "normal_load_N,displacement_m,shear_force_N,dilation_m\n400,0,0,0\n400,5e-4,90,0\n400,1e-3,120,1e-5\n");
+  CHECK_THROWS_WITH(dem::io::read_measured(std::vector<std::string>{low, dil}, 2, area),
+                    Catch::Contains("the same columns"));
+  // An error inside one file still names that file and its line.
+  const auto bad = write("bad.csv", "normal_load_N,displacement_m,shear_force_N\n400,0,0\n400,x,1\n400,1e-3,2\n");
+  CHECK_THROWS_WITH(dem::io::read_measured(std::vector<std::string>{low, bad}, 2, area), Catch::Contains(bad + ":3"));
+  fs::remove_all(dir);
+}
