@@ -1,7 +1,7 @@
 #pragma once
 // A simulator with a closed form, so that a calibration's truth is exact: for packing s at load L the
 // curve is F(x) = min(k x, P) with the initial gradient k = k_G G (1 + e_s) (1 + 0.002 L) and the peak
-// P = (c0 + (tan_phi_per_mu mu) L + b R_B^2) (1 + e_s), as the DEM's trends are (stiffer with G and
+// P = (c0 + (tan_phi_per_mu mu) L + b R_B^2) (1 + e_s) (no bond term with bonds off), as the DEM's trends are (stiffer with G and
 // the load, stronger with the bond radius and the friction); e_s is a fixed packing-to-packing
 // scatter. Its sample is two bonded spheres whose contact radii overlap by du_s (the stretch allowance).
 #include <cmath>
@@ -23,7 +23,8 @@ class ClosedFormSimulator : public calibration::Simulator {
   // The closed form of the peak and of the initial gradient.
   double peak(const ShearBoxConfig& c, double L) const {
     const double R = c.bond.radius_is_factor ? c.bond.radius * c.radius_min : c.bond.radius;
-    return (c0 + tan_phi_per_mu * c.friction_particle * L + b_bond * R * R) * (1.0 + scatter(c.seed));
+    const double bonds = c.bonds_enabled ? b_bond * R * R : 0.0;  // a cohesionless soil: no bond term
+    return (c0 + tan_phi_per_mu * c.friction_particle * L + bonds) * (1.0 + scatter(c.seed));
   }
   double gradient(const ShearBoxConfig& c, double L) const {
     return k_gradient * c.soil.shear_modulus() * (1.0 + scatter(c.seed)) * (1.0 + 0.002 * L);

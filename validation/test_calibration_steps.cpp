@@ -213,3 +213,63 @@ TEST_CASE("step 6: the ball-ball friction whose envelope slope matches the measu
   CHECK(k.result.friction_fitted);
   CHECK(k.current.friction_particle == Approx(0.83).epsilon(1e-5));
 }
+
+TEST_CASE("step 1 alone: the shear modulus whose initial gradient matches the measured one", "[validation]") {
+  // Gradient = k_G G (1 + e_s) (1 + 0.002 L): with packings scattering +-3 %, the root of the mean log
+  // ratio is the truth's G within 0.05 % (kills E taken for G, the gradient at the wrong load, the
+  // log ratio's sign).
+  auto sim = balanced();
+  const double G = 5.3e6;
+  const Measured m = measured_from(sim, truth_with(1.2e-3, G), loads, true);
+  Calibration k = begin_calibration(m, defaults, options(), sim);
+  step1_shear_modulus(k);
+  CHECK(k.current.soil.shear_modulus() == Approx(G).epsilon(5e-4));
+  CHECK(k.current.soil.poisson_ratio == defaults.soil.poisson_ratio);
+  CHECK(k.result.shear_modulus_fitted);
+  CHECK(k.result.steps_run == std::vector<int>{1});
+  Calibration none = begin_calibration(measured_from(sim, truth_with(1.2e-3, G), loads, false), defaults, options(), sim);
+  CHECK_THROWS_WITH(step1_shear_modulus(none), Catch::Contains("needs the measured curves"));
+}
+
+TEST_CASE("a cohesionless soil (bonds off): steps 1 and 6 recover G and mu, steps 2-5 do not run and say why",
+          "[validation]") {
+  // Peaks (c0 + 0.5 mu L)(1 + e_s) without a bond term: only the friction can match the envelope's
+  // slope and only G the gradient. Kills running the bond steps on a bondless model (step 2 would set
+  // tau_c from the measured cohesion, step 5 would find no root), and skipping step 6 by default.
+  auto sim = balanced();
+  ShearBoxConfig truth = truth_with(1.2e-3, 3.6e6, 0.42);
+  truth.bonds_enabled = false;
+  ShearBoxConfig base;
+  base.shear_distance = 8e-3;
+  base.bonds_enabled = false;
+  for (const bool curves : {true, false}) {
+    INFO((curves ? "curves" : "peaks only"));
+    const Measured m = measured_from(sim, truth, loads, curves);
+    const Result r = calibrate(m, base, options(), sim);
+    CHECK(r.friction_fitted);
+    CHECK(r.calibrated.friction_particle == Approx(0.42).epsilon(1e-4));
+    CHECK_FALSE(r.calibrated.bonds_enabled);
+    CHECK(r.calibrated.bond.shear_strength == base.bond.shear_strength);  // untouched: no step 2
+    CHECK(r.bond_stiffness_Pa_m == 0.0);                                  // no step 4
+    const std::vector<int> expected = curves ? std::vector<int>{1, 6, 1} : std::vector<int>{6};
+    CHECK(r.steps_run == expected);
+    CHECK(r.shear_modulus_fitted == curves);
+    if (curves) CHECK(r.calibrated.soil.shear_modulus() == Approx(3.6e6).epsilon(1e-3));
+    if (!curves) CHECK(r.calibrated.soil.shear_modulus() == Approx(base.soil.shear_modulus()).epsilon(1e-12));
+    REQUIRE_FALSE(r.log.empty());
+    CHECK_THAT(r.log.front(), Catch::Contains("steps 2-5 not run: bonds.enabled = false"));
+    for (std::size_t l = 0; l < loads.size(); ++l) CHECK(r.simulated_peak_N[l] == Approx(m.peak_shear_force_N[l]).epsilon(1e-3));
+  }
+}
+
+TEST_CASE("a bonded calibration lists the paper's steps it ran, in order", "[validation]") {
+  auto sim = balanced();
+  const Measured m = measured_from(sim, truth_with(1.9e-3, 4.1e6), loads, true);
+  ShearBoxConfig base;
+  base.shear_distance = 8e-3;
+  CHECK(calibrate(m, base, options(), sim).steps_run == std::vector<int>{2, 3, 4, 1, 5});
+  const Measured peaks = measured_from(sim, truth_with(1.9e-3, 4.1e6), loads, false);
+  Options o = options();
+  o.fit_friction = true;
+  CHECK(calibrate(peaks, base, o, sim).steps_run == std::vector<int>{2, 3, 4, 5, 6, 4, 5});
+}

@@ -137,10 +137,27 @@ double curve_peak(const Curve& c, int window) {
 
 Result calibrate(const Measured& m, const ShearBoxConfig& base, const Options& o, Simulator& sim) {
   Calibration k = begin_calibration(m, base, o, sim);
+  const bool curves = !m.curves.empty();
+  if (!base.bonds_enabled) {  // a cohesionless soil: the steps that apply (calibration.hpp)
+    const auto envelope = analysis::fit_mohr_coulomb(m.normal_loads_N, m.peak_shear_force_N, o.area_m2);
+    k.result.log.push_back("steps 2-5 not run: bonds.enabled = false (a cohesionless soil) has no bond strength, contact "
+                           "radius, bond stiffness or bond radius; the measured cohesion " +
+                           short_number(envelope.cohesion_Pa) + " Pa is left to the friction and the packing");
+    if (curves)
+      step1_shear_modulus(k);
+    else
+      k.result.log.push_back("step 1: peaks only, no curves: the shear modulus stays at the configured " +
+                             short_number(k.current.soil.shear_modulus()) + " Pa");
+    if (!curves) k.result.shear_modulus_Pa = estimate_over_packings({k.current.soil.shear_modulus()});
+    k.result.log.push_back("step 6 run: without bonds the ball-ball friction is what sets the peaks");
+    step6_friction(k, envelope);
+    if (curves) step1_shear_modulus(k);  // again at the fitted friction
+    finish_calibration(k);
+    return k.result;
+  }
   const auto measured_envelope = step2_bond_strengths(k);
   step3_contact_radius(k);
   step4_bond_stiffness(k);
-  const bool curves = !m.curves.empty();
   if (!curves)
     k.result.log.push_back("step 1: peaks only, no curves: the shear modulus stays at the configured " +
                            short_number(k.current.soil.shear_modulus()) + " Pa");

@@ -12,6 +12,9 @@
 //      measured peak at one load, or by a bracketing minimiser (GSL Brent) of the squared peak
 //      errors over all loads;
 //   6. (beyond the paper, optional) the ball-ball friction coefficient from the envelope's slope.
+// A cohesionless soil (bonds.enabled = false) has no bond parameters: steps 2-5 do not apply, step 1
+// runs alone (a root in ln G, curves only) and step 6 always runs (without bonds the friction is what
+// sets the peaks), then step 1 again at the fitted friction.
 // With curves, steps 1 and 5 are solved together (Gauss-Newton in ln G, ln R_B): the gradient depends
 // on the bonds and the peaks on the stiffness, and solving them one after the other converges slowly
 // (measured on the synthetic truth: two alternations left R_B +25 ... +68 % off). Every probe runs the
@@ -94,6 +97,7 @@ struct Result {
   std::vector<std::vector<double>> simulated_peak_per_packing_N;
   std::vector<ResponsePoint> bond_radius_response;  // step 5's probes by radius (peaks only, least squares)
   std::vector<std::string> log;          // what each step did, in order
+  std::vector<int> steps_run;            // the steps that ran, in order (a step run twice listed twice)
   ShearBoxConfig calibrated;
 };
 

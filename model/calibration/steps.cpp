@@ -117,12 +117,14 @@ analysis::MohrCoulomb step2_bond_strengths(Calibration& k) {
   }
   k.result.bond_shear_strength_Pa = cur.bond.shear_strength;
   k.result.bond_normal_strength_Pa = cur.bond.normal_strength;
+  k.result.steps_run.push_back(2);
   return mc;
 }
 
 void step3_contact_radius(Calibration& k) {
   k.result.contact_radius_factor = k.current.contact_radius_factor;
   k.result.log.push_back("step 3: contact radius = " + short_number(k.current.contact_radius_factor) + " x the radius (as configured)");
+  k.result.steps_run.push_back(3);
 }
 
 void step4_bond_stiffness(Calibration& k) {
@@ -135,6 +137,7 @@ void step4_bond_stiffness(Calibration& k) {
   cur.bond.normal_stiffness = cur.bond.shear_stiffness = r.bond_stiffness_Pa_m;
   r.log.push_back("step 4: du = mean of Rc_i + Rc_j - |xi - xj| over the bonds at formation = " +
                   short_number(r.stretch_allowance_m) + " m; S_n = S_t = tau_c / du = " + short_number(r.bond_stiffness_Pa_m) + " Pa/m");
+  r.steps_run.push_back(4);
 }
 
 // The residuals [ln(gradient_sim / gradient_meas) at the lowest load, peak_sim / peak_meas - 1 at the
@@ -306,12 +309,64 @@ void steps1_and_5_jointly(Calibration& k) {
   r.bond_radius_m = estimate_over_packings(per_r);
   r.bond_radius_m.value = std::exp(x[1]);
   r.shear_modulus_fitted = true;
+  r.steps_run.push_back(1);
+  r.steps_run.push_back(5);
   r.log.push_back("step 1: shear modulus [Pa] from the gradient " + short_number(g_meas) + " N/m at " + short_number(low.normal_load_N) +
                   " N: " + short_number(std::exp(x[0])) + "; step 5: bond radius [m] " + short_number(std::exp(x[1])) + " (" +
                   (o.fit == "one_load" ? "the peak at one load" : "least squares over all loads") + "), jointly after " +
                   std::to_string(evaluations) + " probes (the last " + std::to_string(evals.size() - 1 - pooled_from) +
                   " pooled in an affine fit; largest residual there " + short_number(worst) + ")" +
                   (converged ? "" : " (the pooled fit was singular: the last iterate is kept)"));
+}
+
+void step1_shear_modulus(Calibration& k) {
+  const Measured& m = k.measured;
+  const Options& o = k.options;
+  if (m.curves.empty()) throw CalibrationError("step 1 needs the measured curves");
+  const MeasuredCurve& low = m.curves.front();
+  const double g_meas = initial_gradient(low.displacement_m, low.shear_force_N, o.gradient_range_m);
+  if (!(g_meas > 0.0))
+    throw CalibrationError("step 1: the measured initial gradient at " + short_number(low.normal_load_N) + " N is " +
+                           short_number(g_meas) + " N/m; it must be positive");
+  auto apply = [&](double G) {
+    ShearBoxConfig c = k.current;
+    set_shear_modulus(c, G);
+    return c;
+  };
+  auto mismatch = [&](const ShearBoxConfig& c) {
+    std::vector<double> v;
+    for (const auto& per : k.sim.shear(k.packings(c), {low.normal_load_N})) {
+      const double g = initial_gradient(per[0].displacement_m, per[0].shear_force_N, o.gradient_range_m);
+      v.push_back(std::log(std::max(1e-12, g) / g_meas));
+    }
+    return v;
+  };
+  // The bracket: from the current G by factors of 2 towards the measured gradient until the mismatch
+  // changes sign (the gradient over a fixed range saturates at high G, where the curve reaches its peak
+  // within the range, so the ends of the whole allowed range need not bracket the root).
+  auto mean_mismatch = [&](double G) {
+    const auto v = mismatch(apply(G));
+    double sum = 0.0;
+    for (double x : v) sum += x;
+    return sum / double(v.size());
+  };
+  double a = std::clamp(k.current.soil.shear_modulus(), o.shear_modulus_min, o.shear_modulus_max);
+  const double fa = mean_mismatch(a);
+  const double factor = fa < 0.0 ? 2.0 : 0.5;
+  double b = a;
+  for (int walk = 0; walk < 12; ++walk) {
+    b = std::clamp(a * factor, o.shear_modulus_min, o.shear_modulus_max);
+    if (b == a || (mean_mismatch(b) < 0.0) != (fa < 0.0)) break;
+    a = b;
+  }
+  const Search s = search_root(k, "step 1: shear modulus [Pa] from the gradient " + short_number(g_meas) + " N/m at " +
+                                      short_number(low.normal_load_N) + " N",
+                               std::min(a, b), std::max(a, b), apply, mismatch);
+  set_shear_modulus(k.current, s.joint);
+  k.result.shear_modulus_Pa = estimate_over_packings(s.per_packing);
+  k.result.shear_modulus_Pa.value = s.joint;
+  k.result.shear_modulus_fitted = true;
+  k.result.steps_run.push_back(1);
 }
 
 void step5_bond_radius(Calibration& k) {
@@ -342,6 +397,7 @@ void step5_bond_radius(Calibration& k) {
     cur.bond.radius_is_factor = false;
     r.bond_radius_m = estimate_over_packings(s.per_packing);
     r.bond_radius_m.value = s.joint;
+    r.steps_run.push_back(5);
     return;
   }
   // Least squares over all loads: GSL Brent minimiser of the sum of squared relative peak errors in
@@ -397,6 +453,7 @@ void step5_bond_radius(Calibration& k) {
   r.bond_radius_m.value = cur.bond.radius;
   r.log.push_back("step 5: bond radius [m] by least squares over all loads: " + short_number(cur.bond.radius) + " after " +
                   std::to_string(seen.size()) + " probes (sum of squared relative errors " + short_number(sse_of(at)) + ")");
+  r.steps_run.push_back(5);
 }
 
 void step6_friction(Calibration& k, const analysis::MohrCoulomb& measured) {
@@ -416,6 +473,7 @@ void step6_friction(Calibration& k, const analysis::MohrCoulomb& measured) {
                                apply, mismatch);
   k.current.friction_particle = s.joint;
   k.result.friction_fitted = true;
+  k.result.steps_run.push_back(6);
 }
 
 void finish_calibration(Calibration& k) {

@@ -40,6 +40,9 @@ void step3_contact_radius(Calibration& k);
 void step4_bond_stiffness(Calibration& k);
 // Steps 1 and 5 together (curves): Gauss-Newton in (ln G, ln R_B), the last iterations pooled.
 void steps1_and_5_jointly(Calibration& k);
+// Step 1 alone (curves; a cohesionless soil): the G whose simulated initial gradient at the lowest load
+// matches the measured one, a Brent root in ln G of the packing-mean ln(gradient ratio).
+void step1_shear_modulus(Calibration& k);
 // Step 5 alone (peaks only): the bond radius by a root at one load or least squares over all loads.
 void step5_bond_radius(Calibration& k);
 // Step 6: the ball-ball friction whose envelope slope matches the measured one.

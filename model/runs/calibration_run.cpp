@@ -124,6 +124,8 @@ json summary_json(const CalibrationRun& run) {
             {"leave_one_out_bond_radius_m", run.loo_radius},
             {"leave_one_out_method", run.loo_how},
             {"steps", r.log},
+            {"steps_run", r.steps_run},
+            {"bonds_enabled", run.base.box.bonds_enabled},
             {"shear_tests_run", run.tests_run}}}};
 }
 
@@ -265,6 +267,7 @@ std::string calibration_report(const CalibrationRun& run) {
   t += formatted("%-34s %14.4g %14.4g %14.4g [%.4g, %.4g]%s\n", "shear modulus [Pa]", 2.88e6, cfg.box.soil.shear_modulus(),
                r.shear_modulus_Pa.value, r.shear_modulus_Pa.lo, r.shear_modulus_Pa.hi,
                r.shear_modulus_fitted ? "" : " (not fitted: peaks only)");
+  if (!cfg.box.bonds_enabled) t += "  (bonds.enabled = false: no bond parameters; the bond rows are the configured ones, unused)\n";
   t += formatted("%-34s %14.4g %14.4g %14.4g [%.4g, %.4g]\n", "bond radius [m]", 1.2e-3, cfg.box.bond.radius,
                r.bond_radius_m.value, r.bond_radius_m.lo, r.bond_radius_m.hi);
   t += formatted("%-34s %14.4g %14.4g %14.4g\n", "bond normal strength [Pa]", 7.738e4, cfg.box.bond.normal_strength,
