@@ -52,6 +52,13 @@ add_test(NAME "calibrate: killed and resumed gives the same calibration"
 set_tests_properties("calibrate: killed and resumed gives the same calibration" PROPERTIES
                      LABELS "validation;reliability;medium" TIMEOUT 900)
 
+# A square box in laboratory units, end to end: synth, one kPa/mm file per stage, diagnose (docs/user-guide.md).
+add_test(NAME "square box in lab units: synth, one file per stage, diagnose names the hidden effect"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/square_box_lab_units.sh $<TARGET_FILE:shearbox>
+                 ${PROJECT_SOURCE_DIR}/data ${PROJECT_SOURCE_DIR}/scripts ${CMAKE_CURRENT_BINARY_DIR}/square_box_lab_units)
+set_tests_properties("square box in lab units: synth, one file per stage, diagnose names the hidden effect" PROPERTIES
+                     LABELS "validation;medium" TIMEOUT 900)
+
 # The MPI backend (docs/cluster.md): mpirun -n 3 gives the local run's bytes, for a series and a
 # calibration, also after a worker rank is killed or the whole job is stopped and resumed.
 if(TARGET dem_cluster AND MPIEXEC_EXECUTABLE)

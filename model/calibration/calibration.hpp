@@ -34,6 +34,7 @@ namespace dem::calibration {
 struct MeasuredCurve {
   double normal_load_N = 0.0;
   std::vector<double> displacement_m, shear_force_N;
+  std::vector<double> dilation_m;  // empty when not measured (positive: the specimen grows)
 };
 struct Measured {
   std::vector<double> normal_loads_N, peak_shear_force_N;

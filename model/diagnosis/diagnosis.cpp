@@ -205,6 +205,53 @@ Fit chi2_of(const ModelAt& m, const NoiseModel& base, const std::vector<DataCurv
 }
 }  // namespace
 
+CurveParts curve_parts(double load, const std::vector<double>& x, const std::vector<double>& f,
+                       const std::vector<double>& dilation, const std::vector<double>& base_f,
+                       const std::vector<double>& base_dilation, double gradient_range_m) {
+  CurveParts c;
+  c.normal_load_N = load;
+  // The base model where it reaches the data (a model that stops short is judged on the rest).
+  std::vector<double> bx, bf;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    if (!std::isnan(base_f[k])) {
+      bx.push_back(x[k]);
+      bf.push_back(base_f[k]);
+    }
+  if (bx.empty()) throw DiagnosisError("curve parts at " + short_number(load) + " N: the base model reaches no measured point");
+  try {
+    c.gradient_measured_N_m = calibration::initial_gradient(x, f, gradient_range_m);
+    c.gradient_base_N_m = calibration::initial_gradient(bx, bf, gradient_range_m);
+  } catch (const calibration::CalibrationError& e) {
+    throw DiagnosisError("curve parts at " + short_number(load) + " N: " + e.what());
+  }
+  const auto km = static_cast<std::size_t>(std::max_element(f.begin(), f.end()) - f.begin());
+  const auto kb = static_cast<std::size_t>(std::max_element(bf.begin(), bf.end()) - bf.begin());
+  c.peak_measured_N = f[km];
+  c.peak_at_measured_m = x[km];
+  c.peak_base_N = bf[kb];
+  c.peak_at_base_m = bx[kb];
+  c.post_peak_mean_N = nan;
+  if (x[km] < x.front() + 0.9 * (x.back() - x.front())) {
+    double s = 0.0;
+    int n = 0;
+    for (std::size_t k = km + 1; k < x.size(); ++k)
+      if (!std::isnan(base_f[k])) {
+        s += f[k] - base_f[k];
+        ++n;
+      }
+    if (n > 0) c.post_peak_mean_N = s / n;
+  }
+  c.dilation_measured_m = c.dilation_base_m = nan;
+  if (!dilation.empty())
+    for (std::size_t k = x.size(); k-- > 0;)
+      if (!std::isnan(base_dilation[k])) {  // the last point the model reaches
+        c.dilation_measured_m = dilation[k];
+        c.dilation_base_m = base_dilation[k];
+        break;
+      }
+  return c;
+}
+
 Result diagnose(const Measured& train, const Measured& check, const ShearBoxConfig& base, const Options& o,
                 calibration::Simulator& sim) {
   if (train.curves.empty())
@@ -365,6 +412,31 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
     lr.late_N = cnt[2] ? third[2] / cnt[2] : nan;
     r.residuals.push_back(lr);
     r.training_points.push_back(std::move(pts));
+  }
+
+  // Curve parts: every measured point of each training curve against the base model's packing mean
+  // there (force through the base's load train; dilation as the ring curves record it).
+  for (std::size_t l = 0; l < train.curves.size(); ++l) {
+    const auto& mc = train.curves[l];
+    std::vector<DataCurve> full(1);
+    full[0].load = mc.normal_load_N;
+    full[0].x = mc.displacement_m;
+    full[0].f = mc.shear_force_N;
+    RingCurves one(ring_train.size());
+    for (std::size_t p = 0; p < ring_train.size(); ++p) one[p].push_back(ring_train[p][l]);
+    const ModelAt at = evaluate(one, ext0, full);
+    std::vector<double> dil(mc.displacement_m.size(), nan);
+    if (!mc.dilation_m.empty())
+      for (std::size_t k = 0; k < dil.size(); ++k) {
+        double s = 0.0;
+        for (const auto& per : one)
+          s += per[0].dilation_m.size() == per[0].displacement_m.size()
+                   ? value_at(Curve{per[0].displacement_m, per[0].dilation_m, {}}, mc.displacement_m[k])
+                   : nan;  // a simulator that does not keep the dilation
+        dil[k] = s / double(one.size());
+      }
+    r.curve_parts.push_back(curve_parts(mc.normal_load_N, mc.displacement_m, mc.shear_force_N, mc.dilation_m, at.mean[0],
+                                        dil, o.gradient_range_m));
   }
 
   // Gain: RMSE [N] of the base and the extended model on held-out data, or leave-one-load-out.

@@ -17,6 +17,7 @@
 // delta_BIC(effect) = X(theta*) - X_none + ln n_eff. Rule: the effect with the lowest delta_BIC is
 // named when delta_BIC <= -10 ("very strong" evidence on the Kass & Raftery 1995 scale); else none.
 // ci95: the parameter values with X <= X(theta*) + 3.84 (profile likelihood, one parameter).
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,7 @@ struct Options {
   std::vector<double> dem_grid{0.02, 0.04, 0.08, 0.12, 0.16, 0.24, 0.32, 0.48};  // rolling_resistance values run
   double delta_bic_threshold = -10.0;
   int points_per_curve = 40;  // measured points used per curve (evenly spaced in displacement)
+  double gradient_range_m = 1e-3;  // curve parts: the initial stiffness over 0 <= x <= this (calibration's step 1)
 };
 
 struct Candidate {
@@ -58,6 +60,31 @@ struct LoadResidual {
   double early_N = 0.0, middle_N = 0.0, late_N = 0.0;
 };
 
+// Peaks-only data cannot be diagnosed this way (the curves carry the evidence): DiagnosisError says so.
+struct DiagnosisError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Which part of the curve the base model misses, and by how much (docs/diagnosis.md, curve parts): the
+// measured curve at one load against the base model's packing mean at the same displacements.
+struct CurveParts {
+  double normal_load_N = 0.0;
+  // initial stiffness: least-squares slope of F over 0 <= x <= gradient_range [N/m]
+  double gradient_measured_N_m = 0.0, gradient_base_N_m = 0.0;
+  // peak: the largest force and where it is [N], [m]
+  double peak_measured_N = 0.0, peak_base_N = 0.0, peak_at_measured_m = 0.0, peak_at_base_m = 0.0;
+  // post-peak: mean of measured - base after the measured peak [N]; NaN when the data peak in the
+  // last tenth of their range (no post-peak part to compare)
+  double post_peak_mean_N = 0.0;
+  // dilation at the last measured point [m]; NaN when the data have no dilation
+  double dilation_measured_m = 0.0, dilation_base_m = 0.0;
+};
+// x, f (and dilation, or empty): the measured curve; base_f, base_dilation: the base model at the same x
+// (NaN where it does not reach). Throws DiagnosisError when fewer than 3 points lie in the gradient range.
+CurveParts curve_parts(double normal_load_N, const std::vector<double>& x, const std::vector<double>& f,
+                       const std::vector<double>& dilation, const std::vector<double>& base_f,
+                       const std::vector<double>& base_dilation, double gradient_range_m);
+
 struct CurvePoint {
   double x = 0.0, measured = 0.0, base = 0.0, extended = 0.0, sd = 0.0;
 };
@@ -68,6 +95,7 @@ struct Result {
   double value = 0.0, ci_lo = 0.0, ci_hi = 0.0;
   std::vector<Candidate> candidates;  // best first
   std::vector<LoadResidual> residuals;
+  std::vector<CurveParts> curve_parts;  // per training load
   double n_points = 0.0, n_eff = 0.0, rho = 0.0, noise_N = 0.0;
   double rmse_before_N = 0.0, rmse_after_N = 0.0;
   std::string gain_on;  // "held-out data" or "leave-one-load-out"
@@ -75,10 +103,6 @@ struct Result {
   std::vector<std::string> log;
 };
 
-// Peaks-only data cannot be diagnosed this way (the curves carry the evidence): DiagnosisError says so.
-struct DiagnosisError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 // check: held-out curves (empty normal_loads_N: leave-one-load-out on the training loads instead).
 Result diagnose(const calibration::Measured& train, const calibration::Measured& check, const ShearBoxConfig& base,

@@ -122,7 +122,7 @@ inline dem::calibration::Measured to_measured(const MeasuredData& d) {
   dem::calibration::Measured m;
   m.normal_loads_N = d.normal_loads_N;
   m.peak_shear_force_N = d.peak_shear_force_N;
-  for (const auto& c : d.curves) m.curves.push_back({c.normal_load_N, c.displacement_m, c.shear_force_N});
+  for (const auto& c : d.curves) m.curves.push_back({c.normal_load_N, c.displacement_m, c.shear_force_N, c.dilation_m});
   return m;
 }
 

@@ -1,6 +1,7 @@
 #include "runs/diagnosis_run.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <optional>
 #include <sstream>
@@ -99,6 +100,20 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
                               {"noise_floor_N", lr.noise_floor_N},
                               {"mean_by_range_N", {{"first_third", lr.early_N}, {"second_third", lr.middle_N},
                                                    {"last_third", lr.late_N}}}});
+  // JSON has no NaN: a part that cannot be compared is null.
+  auto num = [](double v) { return std::isnan(v) ? json() : json(v); };
+  j["curve_parts"] = json::array();
+  for (const auto& c : r.curve_parts)
+    j["curve_parts"].push_back(
+        {{"normal_load_N", c.normal_load_N},
+         {"initial_stiffness", {{"measured_N_m", c.gradient_measured_N_m}, {"base_N_m", c.gradient_base_N_m},
+                                {"relative_error", c.gradient_base_N_m / c.gradient_measured_N_m - 1.0},
+                                {"range_m", opt.gradient_range_m}}},
+         {"peak", {{"measured_N", c.peak_measured_N}, {"base_N", c.peak_base_N},
+                   {"relative_error", c.peak_base_N / c.peak_measured_N - 1.0},
+                   {"at_measured_m", c.peak_at_measured_m}, {"at_base_m", c.peak_at_base_m}}},
+         {"post_peak", {{"mean_residual_N", num(c.post_peak_mean_N)}}},
+         {"dilation", {{"measured_m", num(c.dilation_measured_m)}, {"base_m", num(c.dilation_base_m)}}}});
   j["log"] = r.log;
   j["tests"] = {{"run", dem_sim.tests_run()}, {"from_journal", journal.reused()}};
 
@@ -115,6 +130,26 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
                   lr.mean_N, lr.noise_floor_N, lr.early_N, lr.middle_N, lr.late_N);
     rep << line;
   }
+  rep << "\nWhere the base model misses (base against measured, by part of the curve)\n";
+  rep << "   N [N]   initial stiffness [N/mm]        peak [N] (at [mm])                 post-peak    dilation at the end [mm]\n";
+  for (const auto& c : r.curve_parts) {
+    char post[32], dil[64];
+    if (std::isnan(c.post_peak_mean_N))
+      std::snprintf(post, sizeof post, "%12s", "none");
+    else
+      std::snprintf(post, sizeof post, "%+10.2f N", c.post_peak_mean_N);
+    if (std::isnan(c.dilation_measured_m))
+      std::snprintf(dil, sizeof dil, "%s", "not measured");
+    else
+      std::snprintf(dil, sizeof dil, "%.3f vs %.3f", 1e3 * c.dilation_base_m, 1e3 * c.dilation_measured_m);
+    std::snprintf(line, sizeof line, "%8.1f   %8.2f vs %8.2f (%+6.1f %%)   %7.2f vs %7.2f (%+6.1f %%, %.2f vs %.2f)  %s    %s\n",
+                  c.normal_load_N, 1e-3 * c.gradient_base_N_m, 1e-3 * c.gradient_measured_N_m,
+                  100.0 * (c.gradient_base_N_m / c.gradient_measured_N_m - 1.0), c.peak_base_N, c.peak_measured_N,
+                  100.0 * (c.peak_base_N / c.peak_measured_N - 1.0), 1e3 * c.peak_at_base_m, 1e3 * c.peak_at_measured_m,
+                  post, dil);
+    rep << line;
+  }
+  rep << "  (post-peak: mean of measured - base after the measured peak; none when the data peak in the last tenth)\n";
   rep << "\nCandidates (delta_BIC < 0 favours the effect; named when <= " << opt.delta_bic_threshold << ")\n";
   for (const auto& c : r.candidates) {
     std::snprintf(line, sizeof line, "  %-20s delta_BIC %10.2f   value %.4g  ci95 [%.4g, %.4g]\n", c.effect.c_str(),
