@@ -23,6 +23,7 @@ add_executable(verification_tests
   tests/test_vtk.cpp
   tests/test_corpus.cpp
   tests/test_curve_parts.cpp
+  tests/test_vec.cpp
   tests/test_config_table.cpp
   tests/test_threads.cpp
   tests/test_extensions.cpp

@@ -110,9 +110,9 @@ void update_bonds(BondStore& b, const Particles& p, double dt, double time, Bond
     const double wm = wmean.norm();
     Vec3 shear = b.shear[k], bending = b.bending[k];
     if (wm > 0.0) {
-      const Vec3 axis = wmean / wm;
-      shear = rotate_about(shear, axis, wm * dt);
-      bending = rotate_about(bending, axis, wm * dt);
+      const AxisRotation turn(wmean / wm, wm * dt);
+      shear = turn(shear);
+      bending = turn(bending);
     }
     shear = into_tangent_plane(shear, n);
     bending = into_tangent_plane(bending, n);

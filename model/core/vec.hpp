@@ -12,11 +12,15 @@ using Mat3 = Eigen::Matrix3d;
 
 inline constexpr double pi = 3.14159265358979323846;
 
-// Rotate v about the unit axis k by angle a (Rodrigues' formula).
-inline Vec3 rotate_about(const Vec3& v, const Vec3& k, double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  return v * c + k.cross(v) * s + k * (k.dot(v) * (1.0 - c));
-}
+// Rotation about the unit axis k by the angle a (Rodrigues' formula):
+//   R v = v cos a + (k x v) sin a + k (k . v)(1 - cos a),
+// with cos a and sin a computed once for every vector turned by the same rotation.
+struct AxisRotation {
+  Vec3 k;
+  double c, s;
+  AxisRotation(const Vec3& axis, double a) : k(axis), c(std::cos(a)), s(std::sin(a)) {}
+  Vec3 operator()(const Vec3& v) const { return v * c + k.cross(v) * s + k * (k.dot(v) * (1.0 - c)); }
+};
 
 // Put a vector that should lie in the plane normal to n back into that plane, keeping its length.
 // Used for tangential histories and bond shear forces / bending moments after the normal turned.
