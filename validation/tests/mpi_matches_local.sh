@@ -89,7 +89,7 @@ same_files calib_local calib_killed
 "${mpi[@]}" "$bin" series "${series[@]}" --out series_stopped --checkpoint-every 0.3 > series_stopped.log 2>&1 &
 job=$!
 sleep "$(random_wait "$took_series" 2)"
-kill -TERM $job
+kill -TERM $job 2>/dev/null || true  # the job may have finished before the signal (said below)
 code=0
 wait $job || code=$?
 echo "  series job stopped with SIGTERM: exit $code, $(ls series_stopped/*/checkpoint.state series_stopped/*/*/checkpoint.state 2>/dev/null | wc -l) checkpoints"
