@@ -6,6 +6,7 @@
 #include "core/parallel.hpp"
 #include "experiments/shear_box.hpp"
 #include "records.hpp"
+#include "small_rig.hpp"
 
 using namespace dem;
 
@@ -56,19 +57,7 @@ TEST_CASE("shear box: the paper's sample settles, bonds, and shears with the rig
 
 TEST_CASE("shear box: the same seed gives bit-identical results with 1 and 2 threads", "[validation]") {
   // A small rig with every OpenMP loop split (threshold 1), so that the check bites at this size.
-  ShearBoxConfig c;
-  c.box_radius = 0.016;
-  c.ring_height = 0.008;
-  c.radius_min = 0.0015;
-  c.radius_max = 0.0025;
-  c.rim_width = 0.008;
-  c.fill_height = 0.045;
-  c.sleeve_height = 0.05;
-  c.settle_time_max = 0.3;
-  c.settle_damping_time_max = 0.3;
-  c.shear_distance = 3e-4;
-  c.shear_speed = 3.32e-3;
-  c.record_interval = 1e-3;
+  const ShearBoxConfig c = validation::small_rig();
   const std::size_t saved = parallel_threshold();
   parallel_threshold() = 1;
   auto run = [&](int threads) {

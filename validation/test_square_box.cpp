@@ -8,6 +8,7 @@
 #include "core/parallel.hpp"
 #include "experiments/shear_box.hpp"
 #include "records.hpp"
+#include "small_rig.hpp"
 
 using namespace dem;
 
@@ -80,21 +81,11 @@ TEST_CASE("square box 60 x 60 mm: the paper's soil settles to its porosity and s
 
 TEST_CASE("rectangular box: the two sides are used, the shear is balanced, and 1 and 2 threads agree bit for bit",
           "[validation]") {
-  ShearBoxConfig c;  // a small rig, as in the cylinder's thread test, with every OpenMP loop split
+  ShearBoxConfig c = validation::small_rig();  // the cylinder's thread-test rig, every OpenMP loop split
   c.shape = "rectangle";
   c.box_length = 0.036;
   c.box_width = 0.026;
-  c.ring_height = 0.008;
-  c.radius_min = 0.0015;
-  c.radius_max = 0.0025;
-  c.rim_width = 0.008;
-  c.fill_height = 0.045;
-  c.sleeve_height = 0.05;
-  c.settle_time_max = 0.3;
-  c.settle_damping_time_max = 0.3;
   c.shear_distance = 5e-4;
-  c.shear_speed = 3.32e-3;
-  c.record_interval = 1e-3;
   const BoxSection b = section(c);
   CHECK(b.half_x == 0.018);
   CHECK(b.half_y == 0.013);
