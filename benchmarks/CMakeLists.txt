@@ -1,6 +1,6 @@
 # Google Benchmark suite (not part of the test run except a short smoke, label benchmark-smoke).
 find_package(benchmark REQUIRED)
-add_executable(dem_benchmarks bench_kernels.cpp bench_steps.cpp)
+add_executable(dem_benchmarks bench_kernels.cpp bench_steps.cpp bench_machine.cpp)
 target_link_libraries(dem_benchmarks PRIVATE dem_rig benchmark::benchmark benchmark::benchmark_main)
 set_target_properties(dem_benchmarks PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # The smoke run: every kernel and the small whole-step workloads once, briefly; no timing is asserted.

@@ -13,12 +13,15 @@ add_executable(validation_tests
   test_disk_face.cpp
   test_square_box.cpp
   test_test_step.cpp
+  test_fast_protocol.cpp
   test_backend_codec.cpp
 )
 target_link_libraries(validation_tests PRIVATE dem_io dem_generated Catch2::Catch2)
 target_compile_definitions(validation_tests PRIVATE SHEARBOX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 include(Catch)
 discover_tests(validation_tests validation_cases "[validation]~[synthetic]~[twin]" validation medium)
+# The fast protocol's equivalence gate (docs/benchmarks.md): minutes each, so in the nightly tier.
+discover_tests(validation_tests protocol_equivalence_cases "[fast_protocol]" validation equivalence nightly)
 # The synthetic-truth calibration (docs/calibration.md): the longest validation test, on its own with its time limit.
 add_test(NAME "calibration: synthetic truth recovered from DEM curves"
          COMMAND validation_tests "[synthetic]" --durations yes)
@@ -28,12 +31,16 @@ set_tests_properties("calibration: synthetic truth recovered from DEM curves" PR
 # gate (docs/diagnosis.md: 17-18 of 20 named, parameters within 20 % in too few draws on the reduced
 # specimen), so it is not part of the default test set, unchanged, until it passes:
 #   cmake -S . -B build -DSHEARBOX_BLOCKED_GATES=ON && ctest --test-dir build -L twin --output-on-failure
-option(SHEARBOX_BLOCKED_GATES "Register the gated tests that do not pass yet (the diagnosis' twin experiments)" OFF)
+option(SHEARBOX_BLOCKED_GATES "Register the gated tests that do not pass yet (the diagnosis' twin experiments, the fast protocol's bias)" OFF)
 if(SHEARBOX_BLOCKED_GATES)
   add_test(NAME "diagnose: twin experiments find the hidden effect"
            COMMAND validation_tests "[twin]" --durations yes)
   set_tests_properties("diagnose: twin experiments find the hidden effect" PROPERTIES
                        LABELS "validation;twin;nightly" TIMEOUT 3000)
+  # The fast protocol's third condition (docs/benchmarks.md: a bias of -0.09 % resolved at 2.4 se).
+  add_test(NAME "fast protocol: no resolved bias of the peaks" COMMAND validation_tests "[fast_protocol_bias]")
+  set_tests_properties("fast protocol: no resolved bias of the peaks" PROPERTIES
+                       LABELS "validation;equivalence;nightly" TIMEOUT 1800)
 endif()
 discover_tests(validation_tests regression_cases "[regression]" regression fast)
 # Corrupt checkpoints and samples (docs/reliability.md): seconds, so also under the sanitizers.

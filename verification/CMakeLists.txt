@@ -29,6 +29,7 @@ add_executable(verification_tests
   tests/test_extensions.cpp
   tests/test_porosity.cpp
   tests/test_composed_laws.cpp
+  tests/test_fast_protocol.cpp
 )
 target_link_libraries(verification_tests PRIVATE dem_verification dem_io Catch2::Catch2 ZLIB::ZLIB)
 target_include_directories(verification_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -302,6 +302,19 @@ PYBIND11_MODULE(_shearbox, m) {
       .def_property(
           "seed", [](const SeriesConfig& c) { return c.box.seed; }, [](SeriesConfig& c, unsigned s) { c.box.seed = s; })
       .def_property_readonly("shear_area_m2", &dem::io::shear_area)
+      .def(
+          "test_protocol",
+          [](const SeriesConfig& c, double load) {
+            const dem::ShearBoxConfig t = dem::test_protocol(c.box, load);
+            py::dict d;
+            d["test_dt_s"] = dem::test_step(t);
+            d["shear_speed_m_s"] = t.shear_speed;
+            d["record_interval_s"] = t.record_interval;
+            d["inertial_number"] = dem::inertial_number(t, t.shear_speed, load);
+            return d;
+          },
+          py::arg("normal_load_N"),
+          "The step, shear speed, record interval and inertial number a test at this load runs with (protocol.profile)")
       .def("__repr__", [](const SeriesConfig& c) {
         std::ostringstream o;
         o << "<shearbox.Config seed " << c.box.seed << ", " << c.normal_loads.size() << " load(s), " << c.seeds

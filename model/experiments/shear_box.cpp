@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -200,6 +201,12 @@ void validate(const ShearBoxConfig& c) {
     throw std::invalid_argument(bad("protocol.dt", c.dt, "must be <= 0.2 x the Rayleigh time " + std::to_string(dtR) + " s"));
   if (c.test_dt > 0.2 * dtR)
     throw std::invalid_argument(bad("protocol.test_dt", c.test_dt, "must be <= 0.2 x the Rayleigh time " + std::to_string(dtR) + " s"));
+  if (c.protocol_profile != "paper" && c.protocol_profile != "fast")
+    throw std::invalid_argument("shear_box.protocol.profile = \"" + c.protocol_profile +
+                                "\" is not allowed; allowed: paper, fast");
+  if (c.protocol_profile == "fast" && c.test_dt > 0.0)
+    throw std::invalid_argument(bad("protocol.test_dt", c.test_dt,
+                                    "must be 0 with protocol.profile = \"fast\", which chooses the test's step itself"));
   if (c.bond_stage != "after_settling" && c.bond_stage != "after_consolidation")
     throw std::invalid_argument("shear_box.bonds.stage = \"" + c.bond_stage +
                                 "\" is not allowed; allowed: after_settling, after_consolidation");
@@ -234,6 +241,32 @@ void validate(const ShearBoxConfig& c) {
     pos("bonds.normal_strength", c.bond.normal_strength);
     pos("bonds.shear_strength", c.bond.shear_strength);
   }
+}
+
+double inertial_number(const ShearBoxConfig& c, double shear_speed, double load) {
+  return shear_speed * std::sqrt(c.soil.density * section(c).area() / load) / 10.0;
+}
+
+double bond_time(const ShearBoxConfig& c) {
+  if (!c.bonds_enabled) return std::numeric_limits<double>::infinity();
+  const double r = c.radius_min, m = c.soil.density * 4.0 / 3.0 * pi * r * r * r, inertia = 0.4 * m * r * r;
+  const double rb = c.bond.radius_is_factor ? c.bond.radius * c.radius_max : c.bond.radius;
+  const double area = pi * rb * rb, polar = 0.5 * pi * rb * rb * rb * rb;  // A and J of the bond's section
+  const double kn = c.bond.normal_stiffness * area, kt = c.bond.shear_stiffness * area;
+  const double k_bend = c.bond.normal_stiffness * 0.5 * polar, k_twist = c.bond.shear_stiffness * polar;
+  return std::min({std::sqrt(m / kn), std::sqrt(m / kt), std::sqrt(inertia / k_bend), std::sqrt(inertia / k_twist)});
+}
+
+ShearBoxConfig test_protocol(const ShearBoxConfig& c, double load) {
+  if (c.protocol_profile != "fast") return c;
+  namespace f = fast_protocol;
+  ShearBoxConfig t = c;
+  t.protocol_profile = "paper";
+  t.test_dt = std::min(f::rayleigh_fraction * rayleigh_time(c.soil, c.radius_min), f::bond_fraction * bond_time(c));
+  const double factor = std::clamp(f::inertial_max / inertial_number(c, c.shear_speed, load), 1.0, f::speed_factor_max);
+  t.shear_speed = c.shear_speed * factor;
+  t.record_interval = c.record_interval / factor;
+  return t;
 }
 
 namespace {
@@ -476,9 +509,10 @@ Sample prepare_sample_from(const ShearBoxConfig& c, const Packing& packing, cons
   return prepare(c, &packing, stop, {}, 0.0);
 }
 
-ShearTestState start_shear_test(const Sample& sample, const ShearBoxConfig& c, double load) {
-  validate(c);
+ShearTestState start_shear_test(const Sample& sample, const ShearBoxConfig& given, double load) {
+  validate(given);
   if (!(load > 0.0)) throw std::invalid_argument(bad("protocol.normal_loads", load, "every load must be > 0 [N]"));
+  const ShearBoxConfig c = test_protocol(given, load);
   ShearTestState st;
   st.system = sample.system;
   // The test's own guard (a saved sample carries the one it was made with).
@@ -520,8 +554,9 @@ ShearTestState start_shear_test(const Sample& sample, const ShearBoxConfig& c, d
   return st;
 }
 
-void continue_shear_test(ShearTestState& st, const ShearBoxConfig& c, const ShearHooks& hooks) {
-  validate(c);
+void continue_shear_test(ShearTestState& st, const ShearBoxConfig& given, const ShearHooks& hooks) {
+  validate(given);
+  const ShearBoxConfig c = test_protocol(given, st.normal_load_N);
   const double dt = test_step(c);
   System& s = st.system;
   ShearResult& res = st.result;

@@ -62,6 +62,9 @@ struct ShearBoxConfig {
   // Protocol
   double dt = 1e-5;                 // [s] of the preparation, and of the test unless test_dt is set
   double test_dt = 0.0;             // [s] of the loading and the shear (0 = dt)
+  // Which protocol the loading and the shear follow (test_protocol below): "paper", the keys as given;
+  // "fast", a larger step and a faster shear chosen from the material, the bonds and the load.
+  std::string protocol_profile = "paper";
   double settle_speed = 1e-5;       // settled when the largest particle speed is below this [m/s]
   double settle_time_max = 1.5;     // cap of the gravity-only settling [s]
   double settle_damping = 20.0;     // rate [1/s] of the explicit damped phase after the cap (0 = none)
@@ -95,6 +98,24 @@ struct ShearBoxConfig {
 // full range by the parameter table (io/parameters.hpp), which is the stricter, user-facing check.
 // The time step of the loading and the shear.
 inline double test_step(const ShearBoxConfig& c) { return c.test_dt > 0.0 ? c.test_dt : c.dt; }
+
+// The fast protocol (docs/theory.md, the fast protocol; its equivalence gate in docs/benchmarks.md).
+namespace fast_protocol {
+constexpr double rayleigh_fraction = 0.175;  // test step <= this x the Rayleigh time of the smallest sphere
+constexpr double bond_fraction = 0.125;      // and <= this x sqrt(m / k) of the stiffest bond mode
+constexpr double speed_factor_max = 4.0;     // the shear at most this x protocol.shear_speed
+constexpr double inertial_max = 5e-4;        // and no faster than inertial number 5e-4 (quasi-static)
+}  // namespace fast_protocol
+// Inertial number of the shear at a normal load, I = gamma_dot d sqrt(rho / sigma) (GDR MiDi 2004), with
+// the shear band ten mean diameters thick, gamma_dot = v / (10 d): I = v sqrt(rho / sigma) / 10.
+double inertial_number(const ShearBoxConfig& c, double shear_speed, double load);
+// sqrt(m / k) of the stiffest bond mode (normal, shear, bending, twist) of the smallest sphere with the
+// largest bond radius; infinity without bonds.
+double bond_time(const ShearBoxConfig& c);
+// The protocol a test at this load runs. "paper": c. "fast": a copy on profile "paper" with
+// test_dt = min(0.175 T_R, 0.125 bond_time), the shear speed raised by f = min(4, 5e-4 / I) (never
+// lowered) and the record interval divided by f, so that the records fall at the same displacements.
+ShearBoxConfig test_protocol(const ShearBoxConfig& c, double load);
 void validate(const ShearBoxConfig& c);
 
 // The rings' cross-section, centred on the rig's axis (x = y = 0 before the shear).

@@ -166,7 +166,11 @@ RunEstimate estimate_run(const SeriesConfig& c) {
   // At most: one settling, and for frictionless deposition each top-up round and the settling with friction.
   const int settlings = b.preparation == "frictionless_deposition" ? preparation_max_top_ups + 2 : 1;
   e.settle_steps = settlings * (b.settle_time_max + b.settle_damping_time_max) / b.dt;
-  e.test_steps = (b.load_ramp_time + b.load_hold_time + b.shear_distance / b.shear_speed) / test_step(b);
+  for (double load : c.normal_loads) {  // the mean test (the fast protocol's speed depends on the load)
+    const ShearBoxConfig t = test_protocol(b, load);
+    e.test_steps += (t.load_ramp_time + t.load_hold_time + t.shear_distance / t.shear_speed) / test_step(t) /
+                    double(c.normal_loads.size());
+  }
   const double tests = double(c.normal_loads.size()) * c.seeds;
   // Per particle: its state and ~20 neighbour pairs with their history; the samples and the running tests.
   const double per_test = e.particles * 1200.0 + e.particles * 20 * 150.0;

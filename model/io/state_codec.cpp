@@ -24,7 +24,7 @@ constexpr char test_magic[] = "SHEARBOX-TEST\0\0";  // same length as the sample
 // with the porosity in the rings and the settling after friction is restored.
 // 5: rolling resistance is the pair materials' (sphere-sphere and sphere-wall), not a setting.
 // 6: the box's shape (cylinder, square, rectangle) and rectangular walls.
-constexpr std::uint32_t version = 6;
+constexpr std::uint32_t version = 7;
 
 std::uint32_t crc32_of(const char* data, std::size_t n) {
   uLong crc = crc32(0L, Z_NULL, 0);
@@ -324,7 +324,7 @@ struct StateCodec {
 
 // The configuration of a shear box, field by field and bit for bit (a text round trip would not keep
 // E, which the TOML gives through G). A field added to ShearBoxConfig changes its size: add it here.
-static_assert(sizeof(ShearBoxConfig) == 600 && sizeof(Material) == 56 && sizeof(BondParams) == 48 &&
+static_assert(sizeof(ShearBoxConfig) == 632 && sizeof(Material) == 56 && sizeof(BondParams) == 48 &&
                   sizeof(ShearBoxConfig::Extensions) == 40,
               "ShearBoxConfig changed: encode and decode the new field in encode_config and decode_config");
 namespace {
@@ -348,7 +348,7 @@ void each_number(ShearBoxConfig& c, F&& f) {  // every double of the configurati
 std::string encode_config(const ShearBoxConfig& config) {
   ShearBoxConfig c = config;
   Writer w;
-  for (const std::string* t : {&c.shape, &c.disk_face, &c.size_distribution, &c.preparation, &c.soil.name, &c.law, &c.bond_stage})
+  for (const std::string* t : {&c.shape, &c.disk_face, &c.size_distribution, &c.preparation, &c.soil.name, &c.law, &c.bond_stage, &c.protocol_profile})
     w.str(*t);
   w.pod(c.seed);
   w.pod(c.tensile);
@@ -364,7 +364,7 @@ ShearBoxConfig decode_config(std::string bytes, const std::string& origin) {
   r.data = std::move(bytes);
   r.path = origin;
   ShearBoxConfig c;
-  for (std::string* t : {&c.shape, &c.disk_face, &c.size_distribution, &c.preparation, &c.soil.name, &c.law, &c.bond_stage})
+  for (std::string* t : {&c.shape, &c.disk_face, &c.size_distribution, &c.preparation, &c.soil.name, &c.law, &c.bond_stage, &c.protocol_profile})
     *t = r.str();
   c.seed = r.pod<unsigned>();
   c.tensile = r.pod<TensileDamping>();

@@ -158,7 +158,11 @@ json summary_json(const io::SeriesConfig& cfg, const std::vector<Sample>& sample
     const auto& q = r0.records[at];
     std::vector<double> nf;
     for (int s = 0; s < nseed; ++s) nf.push_back(results[s * nload + l].mean_normal_force_N);
+    const ShearBoxConfig t = test_protocol(cfg.box, cfg.normal_loads[l]);
     loads.push_back({{"normal_load_N", cfg.normal_loads[l]},
+                     {"protocol", {{"test_dt_s", test_step(t)}, {"shear_speed_m_s", t.shear_speed},
+                                   {"record_interval_s", t.record_interval},
+                                   {"inertial_number", inertial_number(t, t.shear_speed, cfg.normal_loads[l])}}},
                      {"peak_shear_force_N", pk.mean_N[l]},
                      {"peak_shear_force_sd_N", pk.sd_N[l]},
                      {"peak_per_seed_N", pk.per_packing_N[l]},
@@ -180,7 +184,8 @@ json summary_json(const io::SeriesConfig& cfg, const std::vector<Sample>& sample
   summary["version"] = build::version;
   summary["commit"] = build::commit;
   summary["law"] = cfg.box.law;
-  summary["protocol"] = {{"dt_s", cfg.box.dt}, {"test_dt_s", test_step(cfg.box)}, {"shear_speed_m_s", cfg.box.shear_speed},
+  summary["protocol"] = {{"profile", cfg.box.protocol_profile}, {"dt_s", cfg.box.dt},
+                         {"test_dt_s", test_step(test_protocol(cfg.box, cfg.normal_loads.front()))}, {"shear_speed_m_s", cfg.box.shear_speed},
                          {"shear_distance_m", cfg.box.shear_distance}, {"record_interval_s", cfg.box.record_interval},
                          {"bond_stage", cfg.box.bond_stage}, {"disk_moves_with_ring", cfg.box.disk_moves_with_ring}};
   json warnings = json::array();
@@ -465,10 +470,16 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
   std::vector<ShearResult> results(nseed * nload);
   // Overall progress in steps (load and shear phases of every test), for the series' ETA: the steps
   // done by this run over the steps it has left, at the rate measured since this phase began.
-  const double test_dt = test_step(cfg.box);
-  const double load_steps = double(steps_of(cfg.box.load_ramp_time, test_dt) + steps_of(cfg.box.load_hold_time, test_dt));
-  const double shear_steps = std::round(cfg.box.shear_distance / cfg.box.shear_speed / test_dt);
-  const double test_steps = load_steps + shear_steps;
+  // Per load: the fast protocol's step and shear speed depend on the load (test_protocol).
+  std::vector<double> load_steps_of(nload), shear_steps_of(nload);
+  double all_steps = 0.0;
+  for (int l = 0; l < nload; ++l) {
+    const ShearBoxConfig t = test_protocol(cfg.box, cfg.normal_loads[l]);
+    const double dt = test_step(t);
+    load_steps_of[l] = double(steps_of(t.load_ramp_time, dt) + steps_of(t.load_hold_time, dt));
+    shear_steps_of[l] = std::round(t.shear_distance / t.shear_speed / dt);
+    all_steps += double(nseed) * (load_steps_of[l] + shear_steps_of[l]);
+  }
   std::vector<double> steps_done(nseed * nload, 0.0);
   double steps_before = 0.0;  // done before this run (resumed tests)
   const auto tests_start = clock::now();
@@ -478,9 +489,10 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
     team = std::max(team.load(), omp_get_max_threads());
     const int s = job / nload, l = job % nload;
     const io::SeriesConfig one = packing(cfg, s);
-    const ShearBoxConfig& c = one.box;
     const std::string config_text = io::to_toml(one);
     const double load = cfg.normal_loads[l];
+    const ShearBoxConfig c = test_protocol(one.box, load);  // the step and speed this test runs with
+    const double load_steps = load_steps_of[l], shear_steps = shear_steps_of[l], test_steps = load_steps + shear_steps;
     fs::path test_dir = dir / load_name(load);
     if (s > 0) test_dir /= "seed_" + std::to_string(c.seed);
     fs::create_directories(test_dir);
@@ -518,11 +530,11 @@ SeriesOutcome run_in_folder(const SeriesOptions& o, Plan& p, const fs::path& tar
       last_print[job] = now;
       double done = -steps_before;
       for (double d : steps_done) done += d;
-      const double left = double(nseed * nload) * test_steps - steps_before - done;
+      const double left = all_steps - steps_before - done;
       const double elapsed = std::chrono::duration<double>(now - tests_start).count();
       say(formatted("  [%g N, seed %u] %s %3.0f%%  %.0f steps/s  ETA %.0f s  shear %.1f N  normal %.1f N  (series %.0f%%, ETA %.0f s)",
                     load, seed, pr.phase, 100.0 * pr.fraction, pr.steps_per_s, pr.eta_s, pr.shear_force_N,
-                    pr.normal_force_N, 100.0 * (done + steps_before) / (double(nseed * nload) * test_steps),
+                    pr.normal_force_N, 100.0 * (done + steps_before) / all_steps,
                     done > 0.0 ? elapsed * left / done : 0.0));
     };
     // VTK frames: numbered by shear step, so a resumed run continues the numbering.
