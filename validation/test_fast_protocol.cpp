@@ -4,7 +4,8 @@
 //   reduced specimen: 8 packings x its 3 loads; the mean paired difference of the peaks within +-2 %
 //   and within two standard errors of zero (not met: the case of its own below), the mean of the
 //   gradients' within +-5 %;
-//   the paper's specimen (the default configuration), one packing at 400 N: peak within +-2 %, gradient +-5 %.
+//   the paper's specimen (the default configuration), one packing at 400 and 600 N: peak within +-2 %,
+//   gradient +-5 %.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -105,16 +106,19 @@ TEST_CASE("fast protocol: no resolved bias of the peaks on the reduced specimen"
   CHECK(std::abs(g.peak.mean) <= 2.0 * g.peak.se);
 }
 
-TEST_CASE("fast protocol: the paper's specimen at 400 N", "[fast_protocol][paper_specimen]") {
+TEST_CASE("fast protocol: the paper's specimen at 400 and 600 N", "[fast_protocol][paper_specimen]") {
   // Kills: a fast profile that holds on the small specimen but not on the paper's (its softer
-  // material, larger spheres and 40 times slower shear give another step and speed factor).
+  // material, larger spheres and 24 times slower shear give another step and speed factor); 600 N, the
+  // largest overlaps, is where a step of 0.175 T_R moved the peak by -3.1 % (docs/benchmarks.md).
   io::SeriesConfig cfg = io::load_series("", {});
-  cfg.normal_loads = {400.0};
+  cfg.normal_loads = {400.0, 600.0};
   const auto pairs = paired(cfg, 1);
-  const ProfilePair& p = pairs.front();
-  std::printf("fast protocol, paper's specimen at 400 N: peak %.2f / %.2f N (%+.2f %%), gradient %.1f / %.1f N/mm (%+.2f %%)\n",
-              p.peak_paper, p.peak_fast, 100 * (p.peak_fast / p.peak_paper - 1), p.gradient_paper * 1e-3,
-              p.gradient_fast * 1e-3, 100 * (p.gradient_fast / p.gradient_paper - 1));
-  CHECK(std::abs(p.peak_fast / p.peak_paper - 1.0) <= 0.02);
-  CHECK(std::abs(p.gradient_fast / p.gradient_paper - 1.0) <= 0.05);
+  for (std::size_t l = 0; l < pairs.size(); ++l) {
+    const ProfilePair& p = pairs[l];
+    std::printf("fast protocol, paper's specimen at %.0f N: peak %.2f / %.2f N (%+.2f %%), gradient %.2f / %.2f N/mm (%+.2f %%)\n",
+                cfg.normal_loads[l], p.peak_paper, p.peak_fast, 100 * (p.peak_fast / p.peak_paper - 1),
+                p.gradient_paper * 1e-3, p.gradient_fast * 1e-3, 100 * (p.gradient_fast / p.gradient_paper - 1));
+    CHECK(std::abs(p.peak_fast / p.peak_paper - 1.0) <= 0.02);
+    CHECK(std::abs(p.gradient_fast / p.gradient_paper - 1.0) <= 0.05);
+  }
 }

@@ -101,7 +101,7 @@ inline double test_step(const ShearBoxConfig& c) { return c.test_dt > 0.0 ? c.te
 
 // The fast protocol (docs/theory.md, the fast protocol; its equivalence gate in docs/benchmarks.md).
 namespace fast_protocol {
-constexpr double rayleigh_fraction = 0.175;  // test step <= this x the Rayleigh time of the smallest sphere
+constexpr double rayleigh_fraction = 0.125;  // test step <= this x the Rayleigh time of the smallest sphere
 constexpr double bond_fraction = 0.125;      // and <= this x sqrt(m / k) of the stiffest bond mode
 constexpr double speed_factor_max = 4.0;     // the shear at most this x protocol.shear_speed
 constexpr double inertial_max = 5e-4;        // and no faster than inertial number 5e-4 (quasi-static)
@@ -113,7 +113,7 @@ double inertial_number(const ShearBoxConfig& c, double shear_speed, double load)
 // largest bond radius; infinity without bonds.
 double bond_time(const ShearBoxConfig& c);
 // The protocol a test at this load runs. "paper": c. "fast": a copy on profile "paper" with
-// test_dt = min(0.175 T_R, 0.125 bond_time), the shear speed raised by f = min(4, 5e-4 / I) (never
+// test_dt = 0.125 min(T_R, bond_time), the shear speed raised by f = min(4, 5e-4 / I) (never
 // lowered) and the record interval divided by f, so that the records fall at the same displacements.
 ShearBoxConfig test_protocol(const ShearBoxConfig& c, double load);
 void validate(const ShearBoxConfig& c);

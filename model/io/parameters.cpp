@@ -190,8 +190,8 @@ std::vector<Parameter> make_table() {
                      "time step of the loading and the shear (0 = protocol.dt; at most 0.2 x the Rayleigh time)",
                      [](auto& c) -> auto& { return c.box.test_dt; }));
   t.push_back(choice("protocol", "profile", {"paper", "fast"}, T,
-                     "the loading and the shear: the keys as given (\"paper\"), or \"fast\": the step min(0.175 x the "
-                     "Rayleigh time, 0.125 x the bonds' sqrt(m/k)) and the shear up to 4 x faster while the inertial number "
+                     "the loading and the shear: the keys as given (\"paper\"), or \"fast\": the step 0.125 x min(the "
+                     "Rayleigh time, the bonds' sqrt(m/k)) and the shear up to 4 x faster while the inertial number "
                      "stays <= 5e-4, records at the same displacements (test_dt must stay 0; docs/theory.md)",
                      [](auto& c) -> auto& { return c.box.protocol_profile; }));
   t.push_back(number("protocol", "settle_speed", "m/s", open_closed(0, 10), S,

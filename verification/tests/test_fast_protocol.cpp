@@ -31,8 +31,9 @@ TEST_CASE("fast protocol: the paper's specimen, step by the Rayleigh time and fo
   const ShearBoxConfig t = test_protocol(fast(paper), 400.0);
   // Kills: a step from another radius than the smallest, or another fraction; bonds this soft
   // (sqrt(m/k) ~ 1 ms) do not limit it.
-  CHECK(t.test_dt == Approx(0.175 * rayleigh(0.002, 1800.0, 2.88e6, 0.3)).epsilon(1e-12));
-  CHECK(t.test_dt == Approx(2.970e-5).epsilon(1e-3));  // 0.175 x 1.697e-4 s
+  // (0.175 T_R = 2.97e-5 s moved the paper's 600 N peak by -3.1 %, 2.5e-5 s by -0.1 %.)
+  CHECK(t.test_dt == Approx(0.125 * rayleigh(0.002, 1800.0, 2.88e6, 0.3)).epsilon(1e-12));
+  CHECK(t.test_dt == Approx(2.122e-5).epsilon(1e-3));  // 0.125 x 1.697e-4 s
   // I = v sqrt(rho A / F) / 10 = 0.83e-3 sqrt(1800 pi 0.032^2 / 400) / 10 = 9.9e-6: the factor is capped at 4.
   CHECK(inertial_number(paper, paper.shear_speed, 400.0) == Approx(0.83e-3 * std::sqrt(1800.0 * pi_ * 0.032 * 0.032 / 400.0) / 10.0));
   CHECK(t.shear_speed == Approx(4.0 * 0.83e-3));
@@ -51,12 +52,12 @@ TEST_CASE("fast protocol: stiff bonds limit the step, the inertial number limits
   c.shear_speed = 2e-2;
   c.record_interval = 2e-4;
   const double m = 1800.0 * 4.0 / 3.0 * pi_ * std::pow(0.0015, 3), k = 4e8 * pi_ * 1.2e-3 * 1.2e-3;
-  // Kills: the bonds ignored (the step would be 0.175 T_R = 2.2e-5 s, which shifted the peaks by -1.4 %),
+  // Kills: the bonds ignored (the step would be 0.125 T_R = 1.59e-5 s; at 2.2e-5 s the peaks moved by -1.4 %),
   // or the bond's mode taken from the largest sphere.
   CHECK(bond_time(c) == Approx(std::sqrt(m / k)).epsilon(1e-12));
   const ShearBoxConfig t = test_protocol(fast(c), 50.0);
   CHECK(t.test_dt == Approx(0.125 * std::sqrt(m / k)).epsilon(1e-12));
-  CHECK(t.test_dt < 0.175 * rayleigh(0.0015, 1800.0, 2.88e6, 0.3));
+  CHECK(t.test_dt < 0.125 * rayleigh(0.0015, 1800.0, 2.88e6, 0.3));
   // At 50 N, I0 = 2e-2 sqrt(1800 pi 0.016^2 / 50) / 10 = 3.40e-4: the factor is 5e-4 / I0 = 1.47, not 4.
   const double I0 = 2e-2 * std::sqrt(1800.0 * pi_ * 0.016 * 0.016 / 50.0) / 10.0;
   CHECK(t.shear_speed == Approx(2e-2 * 5e-4 / I0).epsilon(1e-12));
@@ -71,14 +72,14 @@ TEST_CASE("fast protocol: stiff bonds limit the step, the inertial number limits
   SECTION("without bonds the Rayleigh time alone sets the step") {
     ShearBoxConfig loose = fast(c);
     loose.bonds_enabled = false;
-    CHECK(test_protocol(loose, 50.0).test_dt == Approx(0.175 * rayleigh(0.0015, 1800.0, 2.88e6, 0.3)).epsilon(1e-12));
+    CHECK(test_protocol(loose, 50.0).test_dt == Approx(0.125 * rayleigh(0.0015, 1800.0, 2.88e6, 0.3)).epsilon(1e-12));
   }
   SECTION("a stiffer material gets a smaller step") {
     // Kills: a step fixed once (a calibration's probes of a larger G would run beyond 0.2 T_R).
     ShearBoxConfig stiff = fast(c);
     stiff.bonds_enabled = false;
     stiff.soil.young_modulus *= 4.0;
-    CHECK(test_protocol(stiff, 50.0).test_dt == Approx(0.175 * rayleigh(0.0015, 1800.0, 4 * 2.88e6, 0.3)).epsilon(1e-12));
+    CHECK(test_protocol(stiff, 50.0).test_dt == Approx(0.125 * rayleigh(0.0015, 1800.0, 4 * 2.88e6, 0.3)).epsilon(1e-12));
   }
 }
 
