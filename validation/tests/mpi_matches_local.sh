@@ -74,7 +74,11 @@ echo "  synth_mpi.csv identical to synth_local.csv"
 #    from the journal rank 0 kept and ends with the same calibration.
 "${mpi[@]}" "$bin" calibrate "${calib[@]}" --out calib_killed > calib_killed.log 2>&1 &
 job=$!
-sleep "$(random_wait "$took_calib" 1)"
+# While tests remain: once the journal holds its first finished test, after a random part of one test's
+# time (a fraction of the local run's time missed a job that ran faster than the local run had beside
+# another test, and found no rank to kill).
+until [ "$(ls calib_killed/probes 2>/dev/null | wc -l)" -ge 1 ] || ! kill -0 $job 2>/dev/null; do sleep 0.05; done
+sleep "$(random_wait "$(python3 -c "print($took_calib / 9)")" 1)"
 victim=$(rank_pid $job 2)
 [ -n "$victim" ] || { echo "FAIL: rank 2 of the calibration was not found"; exit 1; }
 kill -KILL "$victim"
