@@ -78,7 +78,7 @@ Measured simulate_measured(Simulator& sim, const ShearBoxConfig& truth, const st
       for (double& f : c.shear_force_N) f += white(rng);
     }
     m.peak_shear_force_N.push_back(curve_peak(c, peak_window));
-    m.curves.push_back({loads[l], c.displacement_m, c.shear_force_N});
+    m.curves.push_back({loads[l], c.displacement_m, c.shear_force_N, {}});  // force only, as the paper measured
     if (curves_out) curves_out->push_back(c);
   }
   return m;
