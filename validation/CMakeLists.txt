@@ -9,6 +9,7 @@ add_executable(validation_tests
   test_calibration_steps.cpp
   test_calibration_synthetic.cpp
   test_diagnosis_twin.cpp
+  test_diagnosis_closed_form.cpp
   test_preparation.cpp
   test_disk_face.cpp
   test_square_box.cpp

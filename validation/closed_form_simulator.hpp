@@ -71,7 +71,7 @@ inline calibration::Measured measured_from(ClosedFormSimulator& sim, const Shear
   const auto c = sim.shear({truth}, loads);
   for (std::size_t l = 0; l < loads.size(); ++l) {
     m.peak_shear_force_N.push_back(calibration::curve_peak(c[0][l], 1));
-    if (curves) m.curves.push_back({loads[l], c[0][l].displacement_m, c[0][l].shear_force_N});
+    if (curves) m.curves.push_back({loads[l], c[0][l].displacement_m, c[0][l].shear_force_N, {}});
   }
   return m;
 }

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <gsl/gsl_cdf.h>
+
 #include "core/text.hpp"
 #include "experiments/load_train.hpp"
 
@@ -36,6 +38,8 @@ void set_effect(ShearBoxConfig& c, const std::string& name, double value) {
 namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
+// The 97.5 % quantile of Student's t with `dof` degrees of freedom.
+double student_t975(int dof) { return gsl_cdf_tdist_Pinv(0.975, double(std::max(1, dof))); }
 
 // Linear interpolation of a curve at x; NaN outside its displacement range.
 double value_at(const Curve& c, double x) {
@@ -312,10 +316,11 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
   for (double g : o.dem_grid)
     if (g > grid.back()) grid.push_back(g);
   std::vector<ModelAt> roll_train, roll_check;
-  std::vector<RingCurves> roll_ring_check;
+  std::vector<RingCurves> roll_ring_train, roll_ring_check;
   for (std::size_t g = 0; g < grid.size(); ++g) {
     if (g == 0) {
       roll_train.push_back(base_train);
+      roll_ring_train.push_back(ring_train);
       roll_ring_check.push_back(ring_check);
       continue;
     }
@@ -323,16 +328,21 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
     c.extensions.rolling_resistance = grid[g];
     const auto [tr, ch] = run(c);
     roll_train.push_back(evaluate(tr, ext0, data));
+    roll_ring_train.push_back(tr);
     roll_ring_check.push_back(ch);
   }
+  // The grid cell of a rolling resistance and the weight of its upper end (linear interpolation).
+  auto grid_cell = [&](double v) {
+    std::size_t g = 1;
+    while (g + 1 < grid.size() && grid[g] < v) ++g;
+    return std::pair{g, std::clamp((v - grid[g - 1]) / (grid[g] - grid[g - 1]), 0.0, 1.0)};
+  };
 
   // The model of effect e at value v on a set of data points (train or check).
   auto model = [&](const std::string& e, double v, bool on_check) -> ModelAt {
     const auto& d = on_check ? check_data : data;
     if (e == "rolling_resistance") {
-      std::size_t g = 1;
-      while (g + 1 < grid.size() && grid[g] < v) ++g;
-      const double w = std::clamp((v - grid[g - 1]) / (grid[g] - grid[g - 1]), 0.0, 1.0);
+      const auto [g, w] = grid_cell(v);
       if (!on_check) return blend(roll_train[g - 1], roll_train[g], w);
       return blend(evaluate(roll_ring_check[g - 1], ext0, d), evaluate(roll_ring_check[g], ext0, d), w);
     }
@@ -340,32 +350,103 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
     set_effect(c, e, v);
     return evaluate(on_check ? ring_check : ring_train, c.extensions, d);
   };
-  // Fit e on the training loads `use`: a 121-point log scan, then the profile interval.
+  // Fit e on the training loads `use` of the data `d` (the measured points, or the same points
+  // perturbed by a packing's deviation): a 121-point log scan, refined between its values, and the profile interval.
   struct Scan {
     double best = 0.0, x_best = 0.0, lo = 0.0, hi = 0.0;
   };
-  auto fit = [&](const Effect& e, const std::vector<int>& use) {
+  const int n_scan = 121;
+  auto scan_values = [&](const Effect& e) {
     const double lo = e.needs_dem ? grid[1] : e.lo, hi = e.needs_dem ? grid.back() : e.hi;
-    const int n = 121;
-    std::vector<double> xs, X;
-    for (int k = 0; k < n; ++k) {
-      xs.push_back(std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * k / double(n - 1)));
-      X.push_back(scaled(chi2_of(model(e.name, xs.back(), false), nm, data, use), use));
-    }
+    std::vector<double> xs;
+    for (int k = 0; k < n_scan; ++k) xs.push_back(std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * k / double(n_scan - 1)));
+    return xs;
+  };
+  auto scan = [&](const std::vector<double>& xs, const std::vector<ModelAt>& models, const std::vector<DataCurve>& d,
+                  const std::vector<int>& use) {
+    std::vector<double> X;
+    for (const auto& m : models) X.push_back(scaled(chi2_of(m, nm, d, use), use));
     const auto kb = static_cast<std::size_t>(std::min_element(X.begin(), X.end()) - X.begin());
     Scan s{X[kb], xs[kb], xs[kb], xs[kb]};
-    for (std::size_t k = kb; k-- > 0 && X[k] <= X[kb] + 3.84;) s.lo = xs[k];
-    for (std::size_t k = kb + 1; k < xs.size() && X[k] <= X[kb] + 3.84; ++k) s.hi = xs[k];
+    // Between the scan's values, in ln(value): the minimum from the parabola through the best value
+    // and its neighbours, the interval's ends where X crosses best + 3.84 (linear interpolation).
+    if (kb > 0 && kb + 1 < xs.size()) {
+      const double a = X[kb - 1], b = X[kb], c = X[kb + 1], curv = a - 2.0 * b + c;
+      if (curv > 0.0) {
+        const double t = std::clamp(0.5 * (a - c) / curv, -0.5, 0.5), h = std::log(xs[kb + 1] / xs[kb]);
+        s.x_best = xs[kb] * std::exp(t * h);
+        s.best = b - 0.25 * (a - c) * t;
+      }
+    }
+    const double cut = s.best + 3.84;
+    auto crossing = [&](std::size_t in, std::size_t out) {  // X[in] <= cut < X[out], neighbours
+      const double w = (cut - X[in]) / (X[out] - X[in]);
+      return xs[in] * std::exp(w * std::log(xs[out] / xs[in]));
+    };
+    std::size_t k = kb;
+    while (k > 0 && X[k - 1] <= cut) --k;
+    s.lo = k > 0 ? crossing(k, k - 1) : xs[0];
+    k = kb;
+    while (k + 1 < xs.size() && X[k + 1] <= cut) ++k;
+    s.hi = k + 1 < xs.size() ? crossing(k, k + 1) : xs.back();
+    s.lo = std::min(s.lo, s.x_best);
+    s.hi = std::max(s.hi, s.x_best);
     return s;
+  };
+  auto models_of = [&](const Effect& e, const std::vector<double>& xs) {
+    std::vector<ModelAt> ms;
+    for (double v : xs) ms.push_back(model(e.name, v, false));
+    return ms;
+  };
+  auto fit = [&](const Effect& e, const std::vector<int>& use) {
+    const auto xs = scan_values(e);
+    return scan(xs, models_of(e, xs), data, use);
+  };
+  // The packing share of the interval (docs/diagnosis.md, intervals): the measured specimen is a
+  // packing the model never ran, so its deviation from the packing mean moves the fit. Each base
+  // packing's deviation from the mean of the others, at the fitted value, is added to the data and the
+  // fit repeated; the spread of ln(value) over the K refits, s_p, widens the profile interval in log
+  // space: half-width sqrt(h_fit^2 + (t_{0.975,K} s_p)^2) on either side (Student's t: s_p is
+  // estimated from K deviations).
+  auto packing_refits = [&](const Effect& e, const std::vector<double>& xs, const std::vector<ModelAt>& ms,
+                            const Scan& s, Candidate& c) {
+    const ModelAt at = model(e.name, s.x_best, false);
+    const std::size_t K = at.packing.size();
+    double ss = 0.0;
+    int fits = 0;
+    for (std::size_t p = 0; p < K; ++p) {
+      auto d = data;
+      for (std::size_t l = 0; l < d.size(); ++l)
+        for (std::size_t k = 0; k < d[l].x.size(); ++k) {
+          double others = 0.0;
+          for (std::size_t q = 0; q < K; ++q)
+            if (q != p) others += at.packing[q][l][k] / double(K - 1);
+          const double dev = at.packing[p][l][k] - others;
+          if (!std::isnan(dev)) d[l].f[k] += dev;
+        }
+      ss += std::pow(std::log(scan(xs, ms, d, all_loads).x_best / s.x_best), 2);
+      ++fits;
+    }
+    c.packing_sd_log = fits ? std::sqrt(ss / fits) : 0.0;
+    c.fit_lo = s.lo;
+    c.fit_hi = s.hi;
+    const double t = student_t975(static_cast<int>(K));
+    const double lo = std::log(s.x_best / s.lo), hi = std::log(s.hi / s.x_best), w = t * c.packing_sd_log;
+    c.ci_lo = s.x_best * std::exp(-std::hypot(lo, w));
+    c.ci_hi = s.x_best * std::exp(std::hypot(hi, w));
   };
 
   const double X0 = scaled(f0, all_loads);
   for (const auto& e : effects()) {
-    const Scan s = fit(e, all_loads);
+    const auto xs = scan_values(e);
+    const auto ms = models_of(e, xs);
+    const Scan s = scan(xs, ms, data, all_loads);
     Candidate c{e.name, s.x_best, s.lo, s.hi, s.best - X0 + std::log(r.n_eff)};
+    packing_refits(e, xs, ms, s, c);
     r.candidates.push_back(c);
     r.log.push_back("candidate " + e.name + " = " + short_number(c.value, 5) + " " + e.unit + " [" + short_number(c.ci_lo, 5) + ", " +
-                    short_number(c.ci_hi, 5) + "]: delta_BIC " + short_number(c.delta_bic, 5));
+                    short_number(c.ci_hi, 5) + "] (fit alone [" + short_number(c.fit_lo, 5) + ", " + short_number(c.fit_hi, 5) +
+                    "], packing sd of ln(value) " + short_number(c.packing_sd_log, 3) + "): delta_BIC " + short_number(c.delta_bic, 5));
   }
   std::sort(r.candidates.begin(), r.candidates.end(),
             [](const Candidate& a, const Candidate& b) { return a.delta_bic < b.delta_bic; });
@@ -376,10 +457,91 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
     r.value = top.value;
     r.ci_lo = top.ci_lo;
     r.ci_hi = top.ci_hi;
+    r.fit_lo = top.fit_lo;
+    r.fit_hi = top.fit_hi;
+    r.packing_sd_log = top.packing_sd_log;
     r.log.push_back("named " + top.effect + ": delta_BIC " + short_number(top.delta_bic, 5) + " <= " + short_number(o.delta_bic_threshold, 5));
   } else {
     r.log.push_back("none: the best candidate (" + top.effect + ", delta_BIC " + short_number(top.delta_bic, 5) +
                     ") does not reach " + short_number(o.delta_bic_threshold, 5));
+  }
+
+  // Effect sets (docs/diagnosis.md, two effects at once): every pair fitted together on a log grid of
+  // pair_grid values per parameter, refined once around its best cell; BIC with k = 2. The pair is
+  // chosen over the single choice (none: delta_BIC 0) only when its delta_BIC is lower by the rule's
+  // margin again: the second parameter must earn "very strong" evidence of its own.
+  {
+    const auto cat = effects();
+    auto model_set = [&](const std::vector<std::string>& names, const std::vector<double>& values) {
+      ShearBoxConfig c = base;
+      double roll = -1.0;
+      for (std::size_t k = 0; k < names.size(); ++k)
+        if (names[k] == "rolling_resistance") roll = values[k];
+        else set_effect(c, names[k], values[k]);
+      if (roll < 0.0) return evaluate(ring_train, c.extensions, data);
+      const auto [g, w] = grid_cell(roll);
+      return blend(evaluate(roll_ring_train[g - 1], c.extensions, data), evaluate(roll_ring_train[g], c.extensions, data), w);
+    };
+    auto range_of = [&](const Effect& e) {
+      return e.needs_dem ? std::pair{grid[1], grid.back()} : std::pair{e.lo, e.hi};
+    };
+    auto log_values = [](double lo, double hi, int n) {
+      std::vector<double> v;
+      for (int k = 0; k < n; ++k) v.push_back(std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * k / double(n - 1)));
+      return v;
+    };
+    r.effect_sets.push_back({{}, {}, 0.0, false});
+    for (const auto& c : r.candidates) r.effect_sets.push_back({{c.effect}, {c.value}, c.delta_bic, false});
+    const int n = std::max(3, o.pair_grid);
+    for (std::size_t a = 0; a < cat.size(); ++a)
+      for (std::size_t b = a + 1; b < cat.size(); ++b) {
+        const std::vector<std::string> names{cat[a].name, cat[b].name};
+        auto [alo, ahi] = range_of(cat[a]);
+        auto [blo, bhi] = range_of(cat[b]);
+        double best = std::numeric_limits<double>::infinity(), va = alo, vb = blo;
+        for (int pass = 0; pass < 2; ++pass) {
+          const auto xa = log_values(alo, ahi, n), xb = log_values(blo, bhi, n);
+          std::size_t ia = 0, ib = 0;
+          for (std::size_t i = 0; i < xa.size(); ++i)
+            for (std::size_t j = 0; j < xb.size(); ++j) {
+              const double X = scaled(chi2_of(model_set(names, {xa[i], xb[j]}), nm, data, all_loads), all_loads);
+              if (X < best) {
+                best = X;
+                va = xa[i];
+                vb = xb[j];
+                ia = i;
+                ib = j;
+              }
+            }
+          // the second pass: the cells either side of the best point
+          alo = xa[ia > 0 ? ia - 1 : 0];
+          ahi = xa[std::min(xa.size() - 1, ia + 1)];
+          blo = xb[ib > 0 ? ib - 1 : 0];
+          bhi = xb[std::min(xb.size() - 1, ib + 1)];
+          if (alo == ahi || blo == bhi) break;
+        }
+        r.effect_sets.push_back({names, {va, vb}, best - X0 + 2.0 * std::log(r.n_eff), false});
+      }
+    std::sort(r.effect_sets.begin(), r.effect_sets.end(),
+              [](const EffectSet& x, const EffectSet& y) { return x.delta_bic < y.delta_bic; });
+    const double single = r.effect == "none" ? 0.0 : top.delta_bic;
+    const EffectSet* pair = nullptr;
+    for (const auto& e : r.effect_sets)
+      if (e.names.size() == 2) {
+        pair = &e;
+        break;
+      }
+    const bool two = pair && pair->delta_bic <= single + o.delta_bic_threshold;
+    for (auto& e : r.effect_sets) {
+      e.chosen = two ? &e == pair
+                     : (r.effect == "none" ? e.names.empty() : e.names.size() == 1 && e.names[0] == r.effect);
+      if (e.chosen) r.effect_set = e.names;
+    }
+    if (pair)
+      r.log.push_back("best pair " + pair->names[0] + " = " + short_number(pair->values[0], 5) + " + " + pair->names[1] +
+                      " = " + short_number(pair->values[1], 5) + ": delta_BIC " + short_number(pair->delta_bic, 5) +
+                      (two ? " (chosen: at least " : " (not chosen: needs ") + short_number(-o.delta_bic_threshold, 5) +
+                      " below the single choice's " + short_number(single, 5) + ")");
   }
 
   // Residuals of the base model by load and by displacement range; the curves for the report.

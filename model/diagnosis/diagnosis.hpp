@@ -16,7 +16,12 @@
 // independent points: X(theta) = chi2 n_eff / n. BIC = X + k ln n_eff (Schwarz 1978; k = 1 parameter per effect, 0 for none), so
 // delta_BIC(effect) = X(theta*) - X_none + ln n_eff. Rule: the effect with the lowest delta_BIC is
 // named when delta_BIC <= -10 ("very strong" evidence on the Kass & Raftery 1995 scale); else none.
-// ci95: the parameter values with X <= X(theta*) + 3.84 (profile likelihood, one parameter).
+// ci95 (ci_method "profile_likelihood+packing_refits"): the profile-likelihood interval (the values
+// with X <= X(theta*) + 3.84, one parameter) widened in ln(value) by the packing share: each base
+// packing's deviation from the others' mean is added to the data and the fit repeated; with s_p the
+// spread of ln(value) over the K refits, each half-width is sqrt(h_fit^2 + (t_{0.975,K} s_p)^2). The
+// measured specimen is a packing the model never ran, and its deviation is smooth and shared by every
+// load, which the profile likelihood (points independent after n_eff) does not see.
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -42,14 +47,30 @@ struct Options {
   std::vector<unsigned> seeds{107, 108, 109, 110};  // packings of the base model
   std::vector<double> dem_grid{0.02, 0.04, 0.08, 0.12, 0.16, 0.24, 0.32, 0.48};  // rolling_resistance values run
   double delta_bic_threshold = -10.0;
+  int pair_grid = 41;  // values per parameter in the joint fit of two effects (then refined once)
   int points_per_curve = 40;  // measured points used per curve (evenly spaced in displacement)
   double gradient_range_m = 1e-3;  // curve parts: the initial stiffness over 0 <= x <= this (calibration's step 1)
 };
 
+// The method behind every ci95 (JSON `ci_method`).
+inline constexpr const char* ci_method = "profile_likelihood+packing_refits";
+
 struct Candidate {
   std::string effect;
-  double value = 0.0, ci_lo = 0.0, ci_hi = 0.0;
+  double value = 0.0, ci_lo = 0.0, ci_hi = 0.0;  // ci: fit and packing share together
   double delta_bic = 0.0;
+  double fit_lo = 0.0, fit_hi = 0.0;  // the profile-likelihood interval alone
+  double packing_sd_log = 0.0;        // s_p: the spread of ln(value) over the packing refits
+};
+
+// Effects fitted together: none (no names), one effect, or a pair; ranked by delta_BIC (k = number of
+// names). `chosen` marks the diagnosis' set: the single rule's choice, or the best pair when its
+// delta_BIC is below that choice's by the rule's margin again.
+struct EffectSet {
+  std::vector<std::string> names;
+  std::vector<double> values;  // each name's fitted parameter
+  double delta_bic = 0.0;
+  bool chosen = false;
 };
 
 struct LoadResidual {
@@ -93,7 +114,10 @@ struct Result {
   std::string effect = "none";
   std::string parameter_name;
   double value = 0.0, ci_lo = 0.0, ci_hi = 0.0;
+  double fit_lo = 0.0, fit_hi = 0.0, packing_sd_log = 0.0;  // as in Candidate
   std::vector<Candidate> candidates;  // best first
+  std::vector<EffectSet> effect_sets;  // none, the singles and the pairs, best first
+  std::vector<std::string> effect_set;  // the chosen set's names (empty: none)
   std::vector<LoadResidual> residuals;
   std::vector<CurveParts> curve_parts;  // per training load
   double n_points = 0.0, n_eff = 0.0, rho = 0.0, noise_N = 0.0;

@@ -21,9 +21,13 @@ using json = nlohmann::json;
 namespace dem::runs {
 
 namespace {
-json parameter_json(const std::string& name, double v, double lo, double hi) {
-  if (name.empty() || name == "none") return {{"name", "none"}, {"value", nullptr}, {"ci95", nullptr}};
-  return {{"name", name}, {"value", v}, {"ci95", {lo, hi}}};
+// parameter {name, value, ci95, ci_method, ci95_fit, packing_sd_log} (diagnosis.hpp: how ci95 is made).
+json parameter_json(const std::string& name, double v, double lo, double hi, double fit_lo, double fit_hi, double sd_log) {
+  if (name.empty() || name == "none")
+    return {{"name", "none"}, {"value", nullptr}, {"ci95", nullptr}, {"ci_method", nullptr}};
+  return {{"name", name},           {"value", v},
+          {"ci95", {lo, hi}},       {"ci_method", diagnosis::ci_method},
+          {"ci95_fit", {fit_lo, fit_hi}}, {"packing_sd_log", sd_log}};
 }
 
 }  // namespace
@@ -84,11 +88,19 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
 
   json j;
   j["effect"] = r.effect;
-  j["parameter"] = parameter_json(r.effect, r.value, r.ci_lo, r.ci_hi);
+  j["parameter"] = parameter_json(r.effect, r.value, r.ci_lo, r.ci_hi, r.fit_lo, r.fit_hi, r.packing_sd_log);
   j["candidates"] = json::array();
   for (const auto& c : r.candidates)
     j["candidates"].push_back({{"effect", c.effect}, {"delta_bic", c.delta_bic},
-                               {"parameter", parameter_json(c.effect, c.value, c.ci_lo, c.ci_hi)}});
+                               {"parameter", parameter_json(c.effect, c.value, c.ci_lo, c.ci_hi, c.fit_lo, c.fit_hi, c.packing_sd_log)}});
+  // Effect sets, best first: {names, parameters [{name, value}], delta_bic, chosen}; effect_set: the chosen names.
+  j["effects"] = json::array();
+  for (const auto& e : r.effect_sets) {
+    json ps = json::array();
+    for (std::size_t k = 0; k < e.names.size(); ++k) ps.push_back({{"name", e.names[k]}, {"value", e.values[k]}});
+    j["effects"].push_back({{"names", e.names}, {"parameters", ps}, {"delta_bic", e.delta_bic}, {"chosen", e.chosen}});
+  }
+  j["effect_set"] = r.effect_set;
   j["gain"] = {{"rmse_before_N", r.rmse_before_N}, {"rmse_after_N", r.rmse_after_N}, {"on", r.gain_on}};
   j["rule"] = "name the effect with the lowest delta_BIC when it is <= " + std::to_string(opt.delta_bic_threshold) +
               "; BIC = chi2 n_eff / n + k ln n_eff, n_eff = n (1 - rho) / (1 + rho)";
@@ -152,8 +164,17 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
   rep << "  (post-peak: mean of measured - base after the measured peak; none when the data peak in the last tenth)\n";
   rep << "\nCandidates (delta_BIC < 0 favours the effect; named when <= " << opt.delta_bic_threshold << ")\n";
   for (const auto& c : r.candidates) {
-    std::snprintf(line, sizeof line, "  %-20s delta_BIC %10.2f   value %.4g  ci95 [%.4g, %.4g]\n", c.effect.c_str(),
-                  c.delta_bic, c.value, c.ci_lo, c.ci_hi);
+    std::snprintf(line, sizeof line, "  %-20s delta_BIC %10.2f   value %.4g  ci95 [%.4g, %.4g] (fit alone [%.4g, %.4g])\n",
+                  c.effect.c_str(), c.delta_bic, c.value, c.ci_lo, c.ci_hi, c.fit_lo, c.fit_hi);
+    rep << line;
+  }
+  rep << "\nEffect sets, best first (a pair is chosen when its delta_BIC is " << -opt.delta_bic_threshold
+      << " below the single choice's)\n";
+  for (const auto& e : r.effect_sets) {
+    std::string names = e.names.empty() ? "none" : "";
+    for (std::size_t k = 0; k < e.names.size(); ++k)
+      names += (k ? " + " : "") + e.names[k] + " = " + io::format_number(e.values[k]);
+    std::snprintf(line, sizeof line, "  %s delta_BIC %10.2f   %s\n", e.chosen ? "*" : " ", e.delta_bic, names.c_str());
     rep << line;
   }
   rep << "\nNamed: " << r.effect;

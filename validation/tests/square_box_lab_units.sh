@@ -2,8 +2,9 @@
 # A square box in laboratory units, end to end (docs/user-guide.md): `shearbox synth` makes curves with a
 # hidden box friction on a 32 x 32 mm box, scripts/to_lab_units.py writes them as a laboratory would
 # (one file per stage, kPa and mm), and `shearbox diagnose` reads both files back with the box's
-# configuration. Gated: the hidden effect named, its value within 20 % and inside the reported ci95, and
-# the curve parts reported for both loads (with the dilation the files carry).
+# configuration. Gated: the hidden effect named, its value within 20 % and inside the reported ci95 (which
+# contains the fit's own interval and says how it was made), the chosen effect set holding it, and the
+# curve parts reported for both loads (with the dilation the files carry).
 set -euo pipefail
 shearbox=$1 data=$2 scripts=$3 work=$4
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
@@ -18,6 +19,11 @@ truth = 0.06
 p = d["parameter"]
 print("named", d["effect"], p)
 ok = d["effect"] == "box_friction" and abs(p["value"] / truth - 1) <= 0.2 and p["ci95"][0] <= truth <= p["ci95"][1]
+# the interval says how it was made; the effect sets hold the chosen one, which contains the hidden effect
+ok = ok and p["ci_method"] == "profile_likelihood+packing_refits" and p["ci95"][0] <= p["ci95_fit"][0] <= p["ci95_fit"][1] <= p["ci95"][1]
+chosen = [e for e in d["effects"] if e["chosen"]]
+print("effect set", d["effect_set"], "of", len(d["effects"]), "sets")
+ok = ok and len(chosen) == 1 and chosen[0]["names"] == d["effect_set"] and "box_friction" in d["effect_set"]
 parts = d["curve_parts"]
 ok = ok and [c["normal_load_N"] for c in parts] == [50.0, 100.0] and all(c["dilation"]["measured_m"] is not None for c in parts)
 for c in parts:
