@@ -19,6 +19,7 @@
 #include "analysis/mohr_coulomb.hpp"
 #include "catalogue/catalogue.hpp"
 #include "contact/registry.hpp"
+#include "experiments/load_train.hpp"
 #include "io/parameters.hpp"
 #include "io/shear_config.hpp"
 #include "io/toml_config.hpp"
@@ -160,6 +161,17 @@ class Runner {
         out.append(d);
       }
     return out;
+  }
+  // The report of packing `seed`'s settled sample (settled now if this runner has not yet).
+  py::dict sample(const SeriesConfig& cfg, unsigned seed) {
+    dem::ShearBoxConfig c = cfg.box;
+    c.seed = seed;
+    dem::SampleReport r;
+    {
+      py::gil_scoped_release free;
+      r = runner_.sample(c).report;
+    }
+    return report_dict(r);
   }
   int threads() const { return runner_.threads(); }
   std::size_t tests_run() const { return runner_.tests_run(); }
@@ -327,6 +339,23 @@ PYBIND11_MODULE(_shearbox, m) {
       [](const std::string& path, const py::object& set) { return dem::io::load_series(path, overrides(set)); },
       py::arg("path") = "", py::arg("set") = py::none(),
       "The configuration in `path` (empty: the paper's default) with `set` overrides {\"section.key\": value}");
+  m.def(
+      "record_through_load_train",
+      [](const SeriesConfig& c, double normal_load_N, const std::vector<double>& x, const std::vector<double>& f,
+         const std::vector<double>& dilation) {
+        if (x.size() != f.size() || (!dilation.empty() && dilation.size() != x.size()))
+          throw py::value_error("record_through_load_train: displacement_m, shear_force_N (and dilation_m) must have the same length");
+        const dem::RecordedCurve r = dem::record_through_load_train(c.box.extensions, normal_load_N, x, f, dilation);
+        py::dict d;
+        d["shear_displacement_m"] = array_of(r.displacement_m);
+        d["shear_force_N"] = array_of(r.shear_force_N);
+        d["dilation_m"] = array_of(r.dilation_m);
+        return d;
+      },
+      py::arg("config"), py::arg("normal_load_N"), py::arg("displacement_m"), py::arg("shear_force_N"),
+      py::arg("dilation_m") = std::vector<double>{},
+      "A ring curve as the instruments record it through the configuration's load train (extensions: box_friction, "
+      "machine_compliance, seating_offset; docs/diagnosis.md)");
   m.def("default_config_toml", &dem::io::default_shear_toml, "The default configuration, every key documented");
   m.def("laws", &dem::law_names, "The registered contact laws");
   m.def("run_test", &run_test, py::arg("config"), py::arg("normal_load_N"), py::arg("seed") = py::none(),
@@ -343,6 +372,8 @@ PYBIND11_MODULE(_shearbox, m) {
       .def(py::init<int>(), py::arg("threads") = 2)
       .def("shear", &Runner::shear, py::arg("config"), py::arg("loads"), py::arg("seeds"),
            "Every (seed, load) test: peak, displacement, shear force and dilation as the instruments record them")
+      .def("sample", &Runner::sample, py::arg("config"), py::arg("seed"),
+           "The report of a packing's settled sample, as run_test gives it under `sample`")
       .def_property_readonly("threads", &Runner::threads)
       .def_property_readonly("tests_run", &Runner::tests_run);
 }

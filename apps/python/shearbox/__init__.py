@@ -10,10 +10,11 @@ import tomllib
 import numpy as np
 
 from ._shearbox import (ConfigError, Config, Runner, commit, default_config_toml, laws, load_config,
-                        reference_law, run_series, run_test, verify, version)
+                        record_through_load_train, reference_law, run_series, run_test, verify, version)
 
 __all__ = ["ConfigError", "Config", "Runner", "commit", "default_config_toml", "laws", "load_config",
-           "reference_law", "read_run", "run_series", "run_test", "verify", "version"]
+           "read_run", "record_through_load_train", "reference_law", "run_series", "run_test", "verify",
+           "version"]
 
 
 def _load_folder(load_N):

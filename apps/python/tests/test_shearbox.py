@@ -78,6 +78,10 @@ def test_runner_batches_are_deterministic_and_ordered():
     assert first[1]["peak_N"] > first[0]["peak_N"] and first[3]["peak_N"] > first[2]["peak_N"]
     one = shearbox.run_test(cfg, 150.0, seed=8)
     assert again["peak_N"] == pytest.approx(one["peak_N"], rel=1e-12)  # no load train in the base
+    # Kills: a sample report of another packing than the one asked for.
+    for key in ("particles", "porosity", "bed_height_m"):
+        assert runner.sample(cfg, 8)[key] == one["sample"][key]
+    assert runner.sample(cfg, 7)["porosity"] != one["sample"]["porosity"]
     with pytest.raises(shearbox.ConfigError, match="loads"):
         runner.shear(cfg, [50.0, 50.0], seeds=[7])
     # Kills: a runner that hands out a packing settled for another rig or step (its cache keys packings
@@ -87,6 +91,26 @@ def test_runner_batches_are_deterministic_and_ordered():
         runner.shear(other, [50.0], seeds=[7])
     bonds = shearbox.load_config(REDUCED, set=dict(SHORT, **{"bonds.normal_strength": 4e5}))
     assert len(runner.shear(bonds, [50.0], seeds=[7])) == 1  # bonds are formed per test: allowed
+
+
+def test_the_load_train_maps_a_ring_curve_as_the_runner_records_it():
+    # Kills: a binding that reads another configuration's extensions, drops the normal load (box
+    # friction adds mu_b N) or returns the ring curve unchanged.
+    cfg = shearbox.load_config(REDUCED, set=SHORT)
+    ext = shearbox.load_config(REDUCED, set=dict(SHORT, **{"extensions.box_friction": 0.1,
+                                                            "extensions.seating_offset": 2e-4}))
+    runner = shearbox.Runner(threads=1)
+    ring = runner.shear(cfg, [100.0], seeds=[7])[0]
+    recorded = runner.shear(ext, [100.0], seeds=[7])[0]
+    mapped = shearbox.record_through_load_train(ext, 100.0, ring["shear_displacement_m"], ring["shear_force_N"])
+    np.testing.assert_array_equal(mapped["shear_displacement_m"], recorded["shear_displacement_m"])
+    np.testing.assert_array_equal(mapped["shear_force_N"], recorded["shear_force_N"])
+    assert mapped["shear_force_N"].max() == pytest.approx(ring["shear_force_N"].max() + 0.1 * 100.0, rel=1e-12)
+    same = shearbox.record_through_load_train(cfg, 100.0, ring["shear_displacement_m"], ring["shear_force_N"])
+    np.testing.assert_array_equal(same["shear_displacement_m"], ring["shear_displacement_m"])
+    np.testing.assert_array_equal(same["shear_force_N"], ring["shear_force_N"])
+    with pytest.raises(ValueError, match="same length"):
+        shearbox.record_through_load_train(cfg, 100.0, [0.0, 1e-3], [0.0])
 
 
 def test_verify_is_the_catalogue_of_the_command_line():
