@@ -28,9 +28,9 @@ add_test(NAME "calibration: synthetic truth recovered from DEM curves"
          COMMAND validation_tests "[synthetic]" --durations yes)
 set_tests_properties("calibration: synthetic truth recovered from DEM curves" PROPERTIES
                      LABELS "validation;synthetic;nightly" TIMEOUT 3000)
-# The twin experiments of the diagnosis: 20 draws with hidden effects. The diagnosis is blocked on this
-# gate (docs/diagnosis.md: 17-18 of 20 named, parameters within 20 % in too few draws on the reduced
-# specimen), so it is not part of the default test set, unchanged, until it passes:
+# The twin experiments of the diagnosis: 25 draws with hidden effects on the twin specimen. The diagnosis
+# is blocked on this gate (docs/diagnosis.md: 21 of 25 named, 2 of 5 clean draws named an effect,
+# parameters within 20 % in 13 of 18), so it is not part of the default test set, unchanged, until it passes:
 #   cmake -S . -B build -DSHEARBOX_BLOCKED_GATES=ON && ctest --test-dir build -L twin --output-on-failure
 option(SHEARBOX_BLOCKED_GATES "Register the gated tests that do not pass yet (the diagnosis' twin experiments, the fast protocol's bias)" OFF)
 if(SHEARBOX_BLOCKED_GATES)

@@ -3,14 +3,16 @@
 // diagnosis sees only the training curves and must name the effect, fit its parameter and predict
 // held-out loads better than the base model.
 //
-// Draws: SHEARBOX_TWIN_DRAWS (default 20, balanced: the same number of each effect and of none, in a
-// shuffled order) from SHEARBOX_TWIN_SEED (default 20261212), printed so any draw can be rerun.
-// Magnitudes, log-uniform, all above the detection limits docs/diagnosis.md states for this specimen:
-//   machine_compliance 2e4 ... 1e5 N/m, seating_offset 0.3 ... 1 mm, rolling_resistance 0.1 ... 0.3,
-//   box_friction 0.1 ... 0.3; noise 0.5 ... 2 % of each curve's peak. (A first run from 0.2 mm, 0.06
-//   and 0.05 missed seating 0.26 mm, box friction 0.069 and 0.087 and took rolling 0.071 for compliance:
-//   validation/results/twin_first_ranges.log; those are below this specimen's detection limits.)
-// Training loads 50, 100, 150 N; held-out 75, 125 N. Specimen: data/synthetic/reduced.toml. Every test
+// Draws: SHEARBOX_TWIN_DRAWS (default 25, at least 5 of each effect and of none; balanced, in a shuffled
+// order) from SHEARBOX_TWIN_SEED (default 20261212), printed so any draw can be rerun.
+// Magnitudes, log-uniform: machine_compliance 2e4 ... 1e5 N/m, seating_offset 0.3 ... 1 mm,
+// rolling_resistance 0.1 ... 0.3, box_friction 0.1 ... 0.3; noise 0.5 ... 2 % of each curve's peak. (On
+// the reduced specimen a first run from 0.2 mm, 0.06 and 0.05 missed seating 0.26 mm, box friction 0.069
+// and 0.087 and took rolling 0.071 for compliance: validation/results/twin_first_ranges.log.)
+// Then SHEARBOX_TWIN_COMPOUND (default 5) draws hide two effects at once, in the same ranges: how often
+// `effect_set` names both and at least one is printed, not gated.
+// Specimen: SHEARBOX_TWIN_CONFIG (default data/synthetic/twin.toml, chosen by the scatter-versus-size study
+// of docs/diagnosis.md); training at its three loads, the two midpoints held out. Every test
 // goes through the probe journal (as `shearbox diagnose` does), so the base model's runs are shared.
 #include <catch2/catch.hpp>
 
@@ -45,11 +47,13 @@ calibration::Measured subset(const calibration::Measured& m, std::size_t from, s
 }  // namespace
 
 TEST_CASE("twin experiments: the diagnosis finds the hidden effect, its size and the gain", "[validation][twin]") {
-  const io::SeriesConfig cfg = io::load_series(SHEARBOX_DATA_DIR "/synthetic/reduced.toml", {});
-  const int draws = static_cast<int>(env_or("SHEARBOX_TWIN_DRAWS", 20));
+  const char* given = std::getenv("SHEARBOX_TWIN_CONFIG");
+  const std::string specimen = given && *given ? given : SHEARBOX_DATA_DIR "/synthetic/twin.toml";
+  const io::SeriesConfig cfg = io::load_series(specimen, {});
+  const int draws = static_cast<int>(env_or("SHEARBOX_TWIN_DRAWS", 25));
   const auto seed = static_cast<unsigned>(env_or("SHEARBOX_TWIN_SEED", 20261212));
-  REQUIRE(draws >= 20);
-  std::printf("twin experiments: %d draws, SHEARBOX_TWIN_SEED=%u\n", draws, seed);
+  REQUIRE(draws >= 25);
+  std::printf("twin experiments: %d draws, SHEARBOX_TWIN_SEED=%u, specimen %s\n", draws, seed, specimen.c_str());
   const std::vector<std::string> names{"none", "machine_compliance", "seating_offset", "rolling_resistance",
                                        "box_friction"};
   const std::map<std::string, std::pair<double, double>> range{{"machine_compliance", {2e4, 1e5}},
@@ -61,10 +65,18 @@ TEST_CASE("twin experiments: the diagnosis finds the hidden effect, its size and
   for (int d = 0; d < draws; ++d) plan.push_back(names[d % names.size()]);
   std::shuffle(plan.begin(), plan.end(), rng);
 
-  const std::vector<double> loads{50.0, 100.0, 150.0, 75.0, 125.0};  // 3 training, 2 held out (after)
-  // The journal keeps every curve: the base model and its grid run once for all draws.
-  const auto dir = std::filesystem::temp_directory_path() / ("shearbox_twin_" + std::to_string(seed));
-  std::filesystem::remove_all(dir);
+  // The specimen's three loads for training, the two midpoints held out (after them).
+  REQUIRE(cfg.normal_loads.size() == 3);
+  const auto& L = cfg.normal_loads;
+  const std::vector<double> loads{L[0], L[1], L[2], 0.5 * (L[0] + L[1]), 0.5 * (L[1] + L[2])};
+  // The journal keeps every curve: the base model and its grid run once for all draws. With
+  // SHEARBOX_TWIN_WORK=DIR the journal is kept there (and reused by the next run: a change to the
+  // diagnosis alone then runs no base test again).
+  const char* work = std::getenv("SHEARBOX_TWIN_WORK");
+  const bool keep = work && *work;
+  const auto dir = keep ? std::filesystem::path(work)
+                        : std::filesystem::temp_directory_path() / ("shearbox_twin_" + std::to_string(seed));
+  if (!keep) std::filesystem::remove_all(dir);
   runner::TestRunner dem_sim(2);
   dem::io::ProbeJournal journal(dem_sim, dir / "probes", cfg);
   calibration::Simulator& sim = dem_sim;
@@ -73,7 +85,9 @@ TEST_CASE("twin experiments: the diagnosis finds the hidden effect, its size and
 
   std::map<std::string, std::map<std::string, int>> confusion;
   int right = 0, none_draws = 0, none_rejected = 0, named_right_effect = 0, within20 = 0;
-  std::vector<double> reductions;
+  int pair_in_single = 0;               // single-effect or clean draws whose chosen set is a pair
+  int covered = 0, covered_by_fit = 0;  // truth inside ci95, and inside the profile-likelihood interval alone
+  std::vector<double> reductions, widths;  // widths: ci95 half-width over the value
   for (int d = 0; d < draws; ++d) {
     const std::string truth = plan[d];
     ShearBoxConfig c = cfg.box;
@@ -91,6 +105,7 @@ TEST_CASE("twin experiments: the diagnosis finds the hidden effect, its size and
     const diagnosis::Result r = diagnosis::diagnose(train, check, cfg.box, o, sim);
 
     ++confusion[truth][r.effect];
+    pair_in_single += r.effect_set.size() == 2;
     right += r.effect == truth;
     if (truth == "none") {
       ++none_draws;
@@ -98,11 +113,14 @@ TEST_CASE("twin experiments: the diagnosis finds the hidden effect, its size and
     } else if (r.effect == truth) {
       ++named_right_effect;
       within20 += std::abs(r.value / value - 1.0) <= 0.2;
+      covered += r.ci_lo <= value && value <= r.ci_hi;
+      covered_by_fit += r.fit_lo <= value && value <= r.fit_hi;
+      widths.push_back(0.5 * (r.ci_hi - r.ci_lo) / r.value);
     }
     if (truth != "none") reductions.push_back(1.0 - r.rmse_after_N / r.rmse_before_N);
-    std::printf("draw %2d: truth %-18s %-10.4g packing %5u noise %.3f -> %-18s %-10.4g [%.4g, %.4g] dBIC %8.1f;"
-                " held-out RMSE %.3f -> %.3f N\n",
-                d, truth.c_str(), value, c.seed, noise, r.effect.c_str(), r.value, r.ci_lo, r.ci_hi,
+    std::printf("draw %2d: truth %-18s %-10.4g packing %5u noise %.3f -> %-18s %-10.4g [%.4g, %.4g] (fit alone [%.4g, %.4g])"
+                " dBIC %8.1f; held-out RMSE %.3f -> %.3f N\n",
+                d, truth.c_str(), value, c.seed, noise, r.effect.c_str(), r.value, r.ci_lo, r.ci_hi, r.fit_lo, r.fit_hi,
                 r.candidates.front().delta_bic, r.rmse_before_N, r.rmse_after_N);
     std::fflush(stdout);
   }
@@ -116,12 +134,52 @@ TEST_CASE("twin experiments: the diagnosis finds the hidden effect, its size and
   }
   std::sort(reductions.begin(), reductions.end());
   const double median_reduction = reductions.empty() ? 0.0 : reductions[reductions.size() / 2];
+  std::sort(widths.begin(), widths.end());
+  const double median_width = widths.empty() ? 0.0 : widths[widths.size() / 2];
   std::printf("right effect %d / %d; none rejected %d / %d; parameter within 20 %% in %d / %d correctly named; "
               "median held-out RMSE reduction over the effect draws %.1f %%\n",
               right, draws, none_rejected, none_draws, within20, named_right_effect, 100 * median_reduction);
+
+  // Compound draws (measured and reported, not gated): two effects hidden together.
+  const int compound = static_cast<int>(env_or("SHEARBOX_TWIN_COMPOUND", 5));
+  int both = 0, at_least_one = 0;
+  for (int d = 0; d < compound; ++d) {
+    const std::size_t a = 1 + rng() % 4, b = 1 + (a + rng() % 3) % 4;  // two different effects
+    std::vector<std::string> truth{names[std::min(a, b)], names[std::max(a, b)]};
+    ShearBoxConfig c = cfg.box;
+    std::vector<double> values;
+    for (const auto& t : truth) {
+      const auto [lo, hi] = range.at(t);
+      values.push_back(std::exp(std::uniform_real_distribution<double>(std::log(lo), std::log(hi))(rng)));
+      diagnosis::set_effect(c, t, values.back());
+    }
+    do c.seed = std::uniform_int_distribution<unsigned>(1000, 99999)(rng);
+    while (std::find(o.seeds.begin(), o.seeds.end(), c.seed) != o.seeds.end());
+    const double noise = std::uniform_real_distribution<double>(0.005, 0.02)(rng);
+    const auto all = calibration::simulate_measured(sim, c, loads, cfg.peak_window, noise, c.seed);
+    const diagnosis::Result r = diagnosis::diagnose(subset(all, 0, 3), subset(all, 3, 5), cfg.box, o, sim);
+    int found = 0;
+    for (const auto& t : truth) found += std::find(r.effect_set.begin(), r.effect_set.end(), t) != r.effect_set.end();
+    both += found == 2;
+    at_least_one += found >= 1;
+    std::string named;
+    for (const auto& n : r.effect_set) named += (named.empty() ? "" : " + ") + n;
+    std::printf("compound draw %d: truth %s %.4g + %s %.4g packing %5u noise %.3f -> %s\n", d, truth[0].c_str(), values[0],
+                truth[1].c_str(), values[1], c.seed, noise, named.empty() ? "none" : named.c_str());
+    std::fflush(stdout);
+  }
+  std::printf("compound draws: both effects named in %d / %d, at least one in %d / %d; a pair chosen in %d of the %d "
+              "single and clean draws (not gated)\n",
+              both, compound, at_least_one, compound, pair_in_single, draws);
+
   CHECK(right >= 0.85 * draws);
   CHECK(none_rejected <= 0.10 * none_draws);
   CHECK(within20 >= 0.80 * named_right_effect);
   CHECK(median_reduction >= 0.20);
-  std::filesystem::remove_all(dir);
+  std::printf("truth inside ci95 in %d / %d correctly named (inside the profile-likelihood interval alone: %d); "
+              "median ci95 half-width %.1f %% of the value\n",
+              covered, named_right_effect, covered_by_fit, 100 * median_width);
+  CHECK(covered >= 0.80 * named_right_effect);
+  CHECK(median_width <= 0.50);
+  if (!keep) std::filesystem::remove_all(dir);
 }
