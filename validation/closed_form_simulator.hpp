@@ -3,7 +3,8 @@
 // curve is F(x) = min(k x, P) with the initial gradient k = k_G G (1 + e_s) (1 + 0.002 L) and the peak
 // P = (c0 + (tan_phi_per_mu mu) L + b R_B^2) (1 + e_s) (no bond term with bonds off), as the DEM's trends are (stiffer with G and
 // the load, stronger with the bond radius and the friction); e_s is a fixed packing-to-packing
-// scatter. Its sample is two bonded spheres whose contact radii overlap by du_s (the stretch allowance).
+// scatter of the whole curve, g_s one of the initial gradient alone (k x (1 + g_s); 0 unless set). The
+// dilation rises as dilatancy x x, the same for every packing. Its sample is two bonded spheres whose contact radii overlap by du_s (the stretch allowance).
 #include <cmath>
 #include <functional>
 #include <vector>
@@ -17,7 +18,9 @@ class ClosedFormSimulator : public calibration::Simulator {
  public:
   static constexpr double k_gradient = 0.01;  // [N/m per Pa]
   static constexpr double c0 = 20.0, tan_phi_per_mu = 0.5, b_bond = 4e7;  // [N], [-], [N/m^2]
+  static constexpr double dilatancy = 0.02;                                // [m/m]
   std::function<double(unsigned)> scatter = [](unsigned seed) { return 0.03 * std::sin(1.7 * seed); };  // +-3 %
+  std::function<double(unsigned)> stiffness_scatter = [](unsigned) { return 0.0; };
   std::function<double(unsigned)> stretch_allowance = [](unsigned) { return 1e-3; };  // du [m]
 
   // The closed form of the peak and of the initial gradient.
@@ -27,7 +30,7 @@ class ClosedFormSimulator : public calibration::Simulator {
     return (c0 + tan_phi_per_mu * c.friction_particle * L + bonds) * (1.0 + scatter(c.seed));
   }
   double gradient(const ShearBoxConfig& c, double L) const {
-    return k_gradient * c.soil.shear_modulus() * (1.0 + scatter(c.seed)) * (1.0 + 0.002 * L);
+    return k_gradient * c.soil.shear_modulus() * (1.0 + scatter(c.seed)) * (1.0 + stiffness_scatter(c.seed)) * (1.0 + 0.002 * L);
   }
 
   Sample sample(const ShearBoxConfig& c) override {
@@ -52,6 +55,7 @@ class ClosedFormSimulator : public calibration::Simulator {
           const double x = c.shear_distance * n / 400.0;
           cv.displacement_m.push_back(x);
           cv.shear_force_N.push_back(std::min(k * x, P));
+          cv.dilation_m.push_back(dilatancy * x);
         }
         per_load.push_back(cv);
       }

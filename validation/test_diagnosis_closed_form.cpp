@@ -15,74 +15,131 @@
 using namespace dem;
 
 namespace {
-// Curves of the truth's packing through its load train, with white noise of 0.5 % of each peak.
+// Curves of the truth's packing through its load train, with white noise of 0.5 % of each peak (and of
+// the largest dilation on the dilation).
 calibration::Measured measured(testing::ClosedFormSimulator& sim, const ShearBoxConfig& truth,
                                const std::vector<double>& loads) {
   calibration::Measured m;
   m.normal_loads_N = loads;
   const auto ring = sim.shear({truth}, loads);
   for (std::size_t l = 0; l < loads.size(); ++l) {
-    const auto r = record_through_load_train(truth.extensions, loads[l], ring[0][l].displacement_m, ring[0][l].shear_force_N);
-    calibration::Curve c{r.displacement_m, r.shear_force_N, {}};
+    const auto r = record_through_load_train(truth.extensions, loads[l], ring[0][l].displacement_m,
+                                             ring[0][l].shear_force_N, ring[0][l].dilation_m);
+    calibration::Curve c{r.displacement_m, r.shear_force_N, r.dilation_m};
     const double peak = *std::max_element(c.shear_force_N.begin(), c.shear_force_N.end());
-    for (std::size_t k = 0; k < c.shear_force_N.size(); ++k)
+    const double top = *std::max_element(c.dilation_m.begin(), c.dilation_m.end());
+    for (std::size_t k = 0; k < c.shear_force_N.size(); ++k) {
       c.shear_force_N[k] += 0.005 * peak * std::sin(12.9898 * double(k) + 78.233 * loads[l]);  // deterministic "white"
+      c.dilation_m[k] += 0.005 * top * std::sin(4.1414 * double(k) + 39.346 * loads[l]);
+    }
     m.peak_shear_force_N.push_back(peak);
-    m.curves.push_back({loads[l], c.displacement_m, c.shear_force_N, {}});
+    m.curves.push_back({loads[l], c.displacement_m, c.shear_force_N, c.dilation_m});
   }
   return m;
 }
 
+// Each packing's deviation: of the whole curve (`scatter`) or of its initial gradient alone.
+enum class Deviation { strength, stiffness };
 struct Setup {
   io::SeriesConfig cfg = io::load_series(SHEARBOX_DATA_DIR "/synthetic/reduced.toml", {});
   testing::ClosedFormSimulator sim;
   diagnosis::Options o;
   std::vector<double> loads{50.0, 100.0, 150.0};
-  Setup(std::map<unsigned, double> deviation) {
+  Deviation kind;
+  Setup(std::map<unsigned, double> deviation, Deviation k = Deviation::strength) : kind(k) {
     o.seeds = {107, 108, 109, 110};
     o.dem_grid = {0.1, 0.2};  // the closed form has no rolling resistance: its two runs are the base's curves
-    sim.scatter = [deviation](unsigned seed) { return deviation.at(seed); };
+    deviations() = [deviation](unsigned seed) { return deviation.at(seed); };
   }
+  std::function<double(unsigned)>& deviations() { return kind == Deviation::strength ? sim.scatter : sim.stiffness_scatter; }
   diagnosis::Result diagnose(double truth_deviation, double box_friction, double seating_offset = 0.0) {
     ShearBoxConfig truth = cfg.box;
     truth.seed = 5000;
     truth.extensions.box_friction = box_friction;
     truth.extensions.seating_offset = seating_offset;
-    auto dev = sim.scatter;
-    sim.scatter = [dev, truth_deviation](unsigned seed) { return seed == 5000 ? truth_deviation : dev(seed); };
+    auto dev = deviations();
+    deviations() = [dev, truth_deviation](unsigned seed) { return seed == 5000 ? truth_deviation : dev(seed); };
     const auto m = measured(sim, truth, loads);
     return diagnosis::diagnose(m, {}, cfg.box, o, sim);
   }
 };
 }  // namespace
 
-TEST_CASE("diagnosis intervals: the measured specimen's own packing widens the interval", "[validation]") {
-  // Base packings 3.3 % apart (sd of the deviations), their mean exactly 0.
+TEST_CASE("diagnosis: a packing stronger all over is the packing's strength, not an effect", "[validation]") {
+  // Base packings 3.3 % apart in strength (sd of the deviations), their mean exactly 0.
   Setup s({{107, -0.04}, {108, -0.01}, {109, 0.01}, {110, 0.04}});
-  SECTION("an average packing: named, close, covered, and the packing share counted") {
-    const auto r = s.diagnose(0.0, 0.1);
+  SECTION("8 % stronger (2.4 sd) with box friction 0.1: the fit is not pulled") {
+    const auto r = s.diagnose(0.08, 0.1);
     REQUIRE(r.effect == "box_friction");
+    INFO("value " << r.value << " ci [" << r.ci_lo << ", " << r.ci_hi << "]");
+    // Kills: a likelihood without the strength factor, where the stronger packing reads as more
+    // friction (+14 %, as with the factor left out, below).
     CHECK(r.value == Approx(0.1).epsilon(0.05));
     CHECK(r.ci_lo <= 0.1);
     CHECK(r.ci_hi >= 0.1);
+    s.o.packing_strength = false;
+    const auto without = s.diagnose(0.08, 0.1);
+    INFO("without the factor: " << without.effect << " = " << without.value);
+    CHECK(without.value > 1.1 * 0.1);
+  }
+  SECTION("8 % stronger and nothing else: none") {
+    const auto r = s.diagnose(0.08, 0.0);
+    INFO("named " << r.effect << " = " << r.value << ", best delta_BIC " << r.candidates.front().delta_bic);
+    // Kills: the same, where the stronger packing is named box friction.
+    CHECK(r.effect == "none");
+  }
+}
+
+TEST_CASE("diagnosis: a softer packing is the packing's stiffness, not more slack", "[validation]") {
+  // Base packings whose initial gradient alone is 3.3 % apart (sd), their mean exactly 0: a deviation the
+  // strength factor cannot take up, and one that a seating offset resembles.
+  Setup s({{107, -0.04}, {108, -0.01}, {109, 0.01}, {110, 0.04}}, Deviation::stiffness);
+  const double d0 = 5e-4;
+  SECTION("an average packing: named, close, covered, and the packing share counted") {
+    const auto r = s.diagnose(0.0, 0.0, d0);
+    REQUIRE(r.effect == "seating_offset");
+    CHECK(r.value == Approx(d0).epsilon(0.03));
+    CHECK(r.ci_lo <= d0);
+    CHECK(r.ci_hi >= d0);
     // Kills: an interval without the packing refits (s_p = 0 where the packings differ).
     CHECK(r.packing_sd_log > 0.0);
     CHECK(r.ci_lo < r.fit_lo);
     CHECK(r.ci_hi > r.fit_hi);
   }
-  SECTION("a packing 8 % stronger than the base mean (2.4 sd): the fit is pulled, the interval still covers the truth") {
-    const auto r = s.diagnose(0.08, 0.1);
-    REQUIRE(r.effect == "box_friction");
-    INFO("value " << r.value << " ci [" << r.ci_lo << ", " << r.ci_hi << "] fit alone [" << r.fit_lo << ", " << r.fit_hi
-                  << "] s_p " << r.packing_sd_log);
-    CHECK(r.value > 0.1);  // the stronger packing reads as more friction
-    // Kills: an interval from the fit's curvature alone, which misses the truth here.
-    CHECK_FALSE((r.fit_lo <= 0.1 && 0.1 <= r.fit_hi));
-    CHECK(r.ci_lo <= 0.1);
-    CHECK(r.ci_hi >= 0.1);
-    // Kills: coverage bought with width.
-    CHECK(r.ci_hi / r.ci_lo < 3.0);
+  SECTION("a packing 8 % softer than the base mean (2.4 sd): the fit is not pulled, and is without the stiffness factor") {
+    const auto r = s.diagnose(-0.08, 0.0, d0);
+    REQUIRE(r.effect == "seating_offset");
+    INFO("value " << r.value << " ci [" << r.ci_lo << ", " << r.ci_hi << "]");
+    // Kills: a likelihood without the stiffness factor, where the softer packing reads as more slack.
+    CHECK(r.value == Approx(d0).epsilon(0.03));
+    CHECK(r.ci_lo <= d0);
+    CHECK(r.ci_hi >= d0);
+    CHECK(r.ci_hi / r.ci_lo < 3.0);  // kills: coverage bought with width
+    s.o.packing_stiffness = false;
+    const auto without = s.diagnose(-0.08, 0.0, d0);
+    INFO("without the stiffness factor: " << without.effect << " = " << without.value);
+    CHECK(without.value > 1.03 * d0);
   }
+}
+
+TEST_CASE("diagnosis: the dilation channel pins a seating offset the packings' stiffness blurs", "[validation]") {
+  // Packings 8.5 % apart in initial gradient (sd) but dilating alike; the truth 24 % softer (2.4 sd).
+  Setup s({{107, -0.12}, {108, -0.03}, {109, 0.03}, {110, 0.12}}, Deviation::stiffness);
+  const double d0 = 5e-4;
+  const auto force_only = s.diagnose(-0.24, 0.0, d0);
+  s.o.dilation = true;
+  const auto r = s.diagnose(-0.24, 0.0, d0);
+  INFO("force only: " << force_only.effect << " = " << force_only.value << " [" << force_only.ci_lo << ", " << force_only.ci_hi
+                      << "]; with the dilation: " << r.effect << " = " << r.value << " [" << r.ci_lo << ", " << r.ci_hi << "]");
+  CHECK_FALSE(force_only.dilation_channel);
+  REQUIRE(r.dilation_channel);
+  REQUIRE(r.effect == "seating_offset");
+  // Kills: a dilation channel that is not fitted (the interval stays the force's, tens of per cent wide).
+  CHECK(r.ci_hi / r.ci_lo < 1.05);
+  CHECK(force_only.ci_hi / force_only.ci_lo > 1.5);
+  // Kills: a dilation not carried through the load train with the force (its onset would not move with d0).
+  CHECK(r.value == Approx(d0).epsilon(0.01));
+  CHECK(r.candidates.front().delta_bic < force_only.candidates.front().delta_bic - 50.0);
 }
 
 TEST_CASE("diagnosis intervals: identical packings add nothing to the fit's interval", "[validation]") {

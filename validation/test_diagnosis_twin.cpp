@@ -82,6 +82,12 @@ TEST_CASE("twin experiments: the diagnosis finds the hidden effect, its size and
   calibration::Simulator& sim = dem_sim;
   diagnosis::Options o;  // packings 107 ... 110: seed + 100, as `shearbox diagnose --packings 4`
   o.seeds = {cfg.box.seed + 100, cfg.box.seed + 101, cfg.box.seed + 102, cfg.box.seed + 103};
+  // Studies of the method (docs/diagnosis.md, twin experiments), never the gate's setting:
+  // SHEARBOX_TWIN_STRENGTH=0 leaves out the packing strength factor, SHEARBOX_TWIN_DILATION=1 fits the dilation too.
+  o.packing_strength = env_or("SHEARBOX_TWIN_STRENGTH", 1) != 0;
+  o.packing_stiffness = env_or("SHEARBOX_TWIN_STIFFNESS", 1) != 0;
+  o.dilation = env_or("SHEARBOX_TWIN_DILATION", 0) != 0;
+  std::printf("packing strength factor %s, dilation channel %s\n", o.packing_strength ? "on" : "off", o.dilation ? "on" : "off");
 
   std::map<std::string, std::map<std::string, int>> confusion;
   int right = 0, none_draws = 0, none_rejected = 0, named_right_effect = 0, within20 = 0;

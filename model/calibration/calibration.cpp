@@ -76,9 +76,14 @@ Measured simulate_measured(Simulator& sim, const ShearBoxConfig& truth, const st
       std::mt19937_64 rng(noise_seed * 1000003ull + static_cast<std::uint64_t>(std::llround(loads[l] * 1000.0)));
       std::normal_distribution<double> white(0.0, noise * curve_peak(c, peak_window));
       for (double& f : c.shear_force_N) f += white(rng);
+      // The dilation's own gauge: white noise of sd `noise` x the curve's largest |dilation|, drawn after the force's.
+      double top = 0.0;
+      for (double z : c.dilation_m) top = std::max(top, std::abs(z));
+      std::normal_distribution<double> gauge(0.0, noise * top);
+      for (double& z : c.dilation_m) z += gauge(rng);
     }
     m.peak_shear_force_N.push_back(curve_peak(c, peak_window));
-    m.curves.push_back({loads[l], c.displacement_m, c.shear_force_N, {}});  // force only, as the paper measured
+    m.curves.push_back({loads[l], c.displacement_m, c.shear_force_N, c.dilation_m});
     if (curves_out) curves_out->push_back(c);
   }
   return m;

@@ -123,7 +123,8 @@ std::vector<ShearBoxConfig> with_packings(const ShearBoxConfig& c, const std::ve
 void set_shear_modulus(ShearBoxConfig& c, double G);
 
 // Synthetic "measured" data: the curves and peaks of configuration `truth` (its own packing) at the
-// loads. noise > 0 adds white Gaussian noise of sd noise x each curve's peak to its forces (seeded by
+// loads, with the dilation the simulator records. noise > 0 adds white Gaussian noise of sd noise x each
+// curve's peak to its forces and of sd noise x its largest |dilation| to its dilation (seeded by
 // noise_seed and the load, so the same arguments give the same data); peaks are of the noisy curves.
 Measured simulate_measured(Simulator& sim, const ShearBoxConfig& truth, const std::vector<double>& loads,
                            int peak_window, double noise = 0.0, std::uint64_t noise_seed = 0,

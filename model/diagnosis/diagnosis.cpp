@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/Dense>
 #include <gsl/gsl_cdf.h>
 
 #include "core/text.hpp"
@@ -54,32 +55,46 @@ double value_at(const Curve& c, double x) {
 }
 
 // The measured points a curve contributes (about `n`, evenly spaced by index, x > 0) and its noise:
-// for white noise of sd sigma the second difference has variance 6 sigma^2.
+// for white noise of sd sigma the second difference has variance 6 sigma^2. Two channels: the shear
+// force of every curve, then (when every curve has it) the dilation of every curve at the same points;
+// `curve` is the index of the measured (and model) curve a channel's points come from.
 struct DataCurve {
   double load = 0.0, noise_sd = 0.0;
-  std::vector<double> x, f;
+  bool dilation = false;
+  std::size_t curve = 0;
+  std::vector<double> x, f;  // f: the channel's value (N, or m of dilation)
 };
 std::vector<DataCurve> select_points(const Measured& m, int n) {
   std::vector<DataCurve> out;
-  for (const auto& c : m.curves) {
-    DataCurve d;
-    d.load = c.normal_load_N;
-    const std::size_t size = c.displacement_m.size();
-    double s2 = 0.0;
-    for (std::size_t k = 1; k + 1 < size; ++k) {
-      const double d2 = c.shear_force_N[k + 1] - 2.0 * c.shear_force_N[k] + c.shear_force_N[k - 1];
-      s2 += d2 * d2;
+  bool all_dilation = !m.curves.empty();
+  for (const auto& c : m.curves) all_dilation = all_dilation && c.dilation_m.size() == c.displacement_m.size();
+  for (int channel = 0; channel < (all_dilation ? 2 : 1); ++channel)
+    for (std::size_t i = 0; i < m.curves.size(); ++i) {
+      const auto& c = m.curves[i];
+      const auto& v = channel ? c.dilation_m : c.shear_force_N;
+      DataCurve d;
+      d.load = c.normal_load_N;
+      d.dilation = channel == 1;
+      d.curve = i;
+      const std::size_t size = c.displacement_m.size();
+      double s2 = 0.0;
+      for (std::size_t k = 1; k + 1 < size; ++k) s2 += std::pow(v[k + 1] - 2.0 * v[k] + v[k - 1], 2);
+      d.noise_sd = size > 2 ? std::sqrt(s2 / (6.0 * double(size - 2))) : 0.0;
+      const std::size_t stride = std::max<std::size_t>(1, size / static_cast<std::size_t>(std::max(1, n)));
+      for (std::size_t k = stride; k < size; k += stride)
+        if (c.displacement_m[k] > 0.0) {
+          d.x.push_back(c.displacement_m[k]);
+          d.f.push_back(v[k]);
+        }
+      out.push_back(std::move(d));
     }
-    d.noise_sd = size > 2 ? std::sqrt(s2 / (6.0 * double(size - 2))) : 0.0;
-    const std::size_t stride = std::max<std::size_t>(1, size / static_cast<std::size_t>(std::max(1, n)));
-    for (std::size_t k = stride; k < size; k += stride)
-      if (c.displacement_m[k] > 0.0) {
-        d.x.push_back(c.displacement_m[k]);
-        d.f.push_back(c.shear_force_N[k]);
-      }
-    out.push_back(std::move(d));
-  }
   return out;
+}
+// The force channel's curves come first, one per measured curve.
+std::size_t force_curves(const std::vector<DataCurve>& data) {
+  std::size_t n = 0;
+  while (n < data.size() && !data[n].dilation) ++n;
+  return n;
 }
 
 // Model curves as [packing][load] ring curves of one configuration.
@@ -99,11 +114,13 @@ ModelAt evaluate(const RingCurves& ring, const ShearBoxConfig::Extensions& ext, 
   for (std::size_t l = 0; l < nl; ++l) {
     m.mean[l].assign(data[l].x.size(), 0.0);
     for (std::size_t p = 0; p < np; ++p) {
+      const Curve& q = ring[p][data[l].curve];
+      const bool dz = data[l].dilation && q.dilation_m.size() == q.displacement_m.size();
       const RecordedCurve r =
-          record_through_load_train(ext, data[l].load, ring[p][l].displacement_m, ring[p][l].shear_force_N);
-      const Curve c{r.displacement_m, r.shear_force_N, {}};
+          record_through_load_train(ext, data[l].load, q.displacement_m, q.shear_force_N, dz ? q.dilation_m : std::vector<double>{});
+      const Curve c{r.displacement_m, data[l].dilation ? r.dilation_m : r.shear_force_N, {}};
       for (std::size_t k = 0; k < data[l].x.size(); ++k) {
-        const double v = value_at(c, data[l].x[k]);
+        const double v = data[l].dilation && !dz ? nan : value_at(c, data[l].x[k]);  // a simulator without dilation
         m.packing[p][l].push_back(v);
         m.mean[l][k] += v / double(np);
       }
@@ -123,17 +140,28 @@ ModelAt blend(const ModelAt& a, const ModelAt& b, double w) {
   return m;
 }
 
+// The packing directions of a model's force curve at point k (docs/diagnosis.md, packing strength and
+// stiffness): u0 = m (the bed stronger or weaker by a factor) and u1 = x dm/dx (the curve stretched
+// along x: the bed stiffer or softer), the slope by central differences over the data points.
+Eigen::Vector2d packing_directions(const std::vector<double>& x, const std::vector<double>& m, std::size_t k) {
+  const std::size_t a = k > 0 ? k - 1 : k, b = k + 1 < x.size() ? k + 1 : k;
+  const double slope = b > a && !std::isnan(m[a]) && !std::isnan(m[b]) ? (m[b] - m[a]) / (x[b] - x[a]) : 0.0;
+  return {m[k], x[k] * slope};
+}
+
 // The weights and the correlation of the residual model, from the base model's packings.
 struct NoiseModel {
-  std::vector<std::vector<double>> var;  // [load][point]
-  double rho = 0.0;
+  std::vector<std::vector<double>> var;  // [data curve][point]
+  double rho[2] = {0.0, 0.0};            // per channel: force, dilation
+  // Covariance of a new packing's coefficients on the packing directions (strength, stiffness).
+  Eigen::Matrix2d packing_cov = Eigen::Matrix2d::Zero();
 };
 NoiseModel noise_model(const ModelAt& base, const std::vector<DataCurve>& data) {
   const std::size_t np = base.packing.size(), nl = data.size();
   NoiseModel nm;
   nm.var.assign(nl, {});
-  double num_ = 0.0, den = 0.0, frac = 0.0;
-  std::size_t count = 0;
+  double num_[2] = {0.0, 0.0}, den[2] = {0.0, 0.0}, frac[2] = {0.0, 0.0};
+  std::size_t count[2] = {0, 0};
   for (std::size_t l = 0; l < nl; ++l) {
     const std::size_t n = data[l].x.size();
     // Scatter over the packings that reach the point (NaN where fewer than two do).
@@ -154,7 +182,10 @@ NoiseModel noise_model(const ModelAt& base, const std::vector<DataCurve>& data) 
     // Smooth the scatter over +-2 points (four packings give a rough variance per point); points beyond
     // the base model's reach (e.g. data recorded through a compliant load train) take the last value.
     nm.var[l].assign(n, nan);
-    const double floor2 = std::pow(1e-3 * std::max(1.0, *std::max_element(data[l].f.begin(), data[l].f.end())), 2);
+    const int ch = data[l].dilation;
+    double top = 0.0;
+    for (double v : data[l].f) top = std::max(top, std::abs(v));
+    const double floor2 = std::pow(ch ? std::max(1e-3 * top, 1e-7) : 1e-3 * std::max(1.0, top), 2);  // [N^2] or [m^2]
     double last = floor2;
     for (std::size_t k = 0; k < n; ++k) {
       double sum = 0.0;
@@ -167,8 +198,8 @@ NoiseModel noise_model(const ModelAt& base, const std::vector<DataCurve>& data) 
       const double pack = c ? (sum / c) * (1.0 + 1.0 / double(np)) : last;
       last = pack;
       nm.var[l][k] = std::max(floor2, pack + data[l].noise_sd * data[l].noise_sd);
-      frac += pack / nm.var[l][k];
-      ++count;
+      frac[ch] += pack / nm.var[l][k];
+      ++count[ch];
     }
     // Lag-1 correlation of each packing's deviation from the others' mean (the packing part of the noise).
     for (std::size_t p = 0; p < np && np > 1; ++p)
@@ -177,18 +208,42 @@ NoiseModel noise_model(const ModelAt& base, const std::vector<DataCurve>& data) 
           return (base.packing[p][l][q] - base.mean[l][q]) * double(np) / double(np - 1);
         };
         if (std::isnan(dev(k)) || std::isnan(dev(k + 1))) continue;
-        num_ += dev(k) * dev(k + 1);
-        den += dev(k) * dev(k);
+        num_[ch] += dev(k) * dev(k + 1);
+        den[ch] += dev(k) * dev(k);
       }
   }
-  const double rho_pack = den > 0.0 ? std::clamp(num_ / den, 0.0, 0.98) : 0.0;
-  nm.rho = rho_pack * (count ? frac / double(count) : 0.0);  // the white data noise is uncorrelated
+  for (int ch = 0; ch < 2; ++ch) {
+    const double rho_pack = den[ch] > 0.0 ? std::clamp(num_[ch] / den[ch], 0.0, 0.98) : 0.0;
+    nm.rho[ch] = rho_pack * (count[ch] ? frac[ch] / double(count[ch]) : 0.0);  // the white data noise is uncorrelated
+  }
+  // Each packing's force curves as the mean + c_p . u (u the packing directions of the mean), c_p by
+  // least squares over all points; the covariance of a new packing about the K-mean:
+  // (1 + 1/K) sum c_p c_p^T / (K - 1).
+  for (std::size_t p = 0; p < np && np > 1; ++p) {
+    Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d g = Eigen::Vector2d::Zero();
+    for (std::size_t l = 0; l < nl; ++l)
+      for (std::size_t k = 0; k < data[l].x.size() && !data[l].dilation; ++k) {
+        const double v = base.packing[p][l][k], m = base.mean[l][k];
+        if (std::isnan(v) || std::isnan(m)) continue;
+        const Eigen::Vector2d u = packing_directions(data[l].x, base.mean[l], k);
+        H += u * u.transpose();
+        g += (v - m) * u;
+      }
+    const Eigen::Vector2d c = H.ldlt().solve(g);
+    if (c.allFinite()) nm.packing_cov += c * c.transpose();
+  }
+  if (np > 1) nm.packing_cov *= (1.0 + 1.0 / double(np)) / double(np - 1);
   return nm;
 }
 
 struct Fit {
-  double chi2 = 0.0;
-  std::size_t n = 0;
+  double chi2[2] = {0.0, 0.0};  // per channel
+  // force: sum of r u / v and u u^T / v (r = F - m, u the packing directions), the normal equations of
+  // the packing's coefficients
+  Eigen::Vector2d g = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
+  std::size_t n[2] = {0, 0};
 };
 // -2 ln L up to a constant, per point: (F - m)^2 / v_m + ln(v_m / v_base), with v_m the candidate model's
 // own packing scatter (an effect can change it: rolling resistance loosens the packing) and v_base
@@ -201,8 +256,15 @@ Fit chi2_of(const ModelAt& m, const NoiseModel& base, const std::vector<DataCurv
     for (std::size_t k = 0; k < data[l].x.size(); ++k) {
       const double mv = m.mean[l][k];
       if (std::isnan(mv)) continue;
-      f.chi2 += std::pow(data[l].f[k] - mv, 2) / own.var[l][k] + std::log(own.var[l][k] / base.var[l][k]);
-      ++f.n;
+      const double res = data[l].f[k] - mv;
+      const int ch = data[l].dilation;
+      f.chi2[ch] += res * res / own.var[l][k] + std::log(own.var[l][k] / base.var[l][k]);
+      if (!ch) {
+        const Eigen::Vector2d u = packing_directions(data[l].x, m.mean[l], k);
+        f.g += res * u / own.var[l][k];
+        f.H += u * u.transpose() / own.var[l][k];
+      }
+      ++f.n[ch];
     }
   }
   return f;
@@ -264,52 +326,100 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
                          "freedom after the Mohr-Coulomb line, too few to tell effects apart");
   if (train.curves.size() < 2) throw DiagnosisError("the diagnosis needs curves at 2 or more normal loads");
   if (o.seeds.size() < 2) throw DiagnosisError("the diagnosis needs at least 2 packings for its noise floor");
+  if (o.dilation)
+    for (const auto& c : train.curves)
+      if (c.dilation_m.size() != c.displacement_m.size())
+        throw DiagnosisError("the dilation channel needs the dilation of every training curve; the curve at " +
+                             short_number(c.normal_load_N) + " N has none (a dilation_m column)");
   Result r;
-  const auto data = select_points(train, o.points_per_curve);
+  auto data = select_points(train, o.points_per_curve);
   const bool held_out = !check.curves.empty();
-  const auto check_data = held_out ? select_points(check, o.points_per_curve) : std::vector<DataCurve>{};
+  auto check_data = held_out ? select_points(check, o.points_per_curve) : std::vector<DataCurve>{};
+  check_data.resize(force_curves(check_data));
 
-  // Every load the model must run: training and held-out.
+  // Every load the model must run: training and held-out (the held-out curves: force only, for the gain).
+  const std::size_t n_train = train.curves.size();
   std::vector<double> loads;
-  for (const auto& d : data) loads.push_back(d.load);
-  for (const auto& d : check_data) loads.push_back(d.load);
+  for (const auto& c : train.curves) loads.push_back(c.normal_load_N);
+  for (const auto& c : check.curves) loads.push_back(c.normal_load_N);
   ShearBoxConfig ring_cfg = base;  // the DEM part; the load train is applied to its curves
   ring_cfg.extensions.machine_compliance = ring_cfg.extensions.seating_offset = ring_cfg.extensions.box_friction = 0.0;
   auto run = [&](const ShearBoxConfig& c) {
     const auto all = sim.shear(calibration::with_packings(c, o.seeds), loads);
     RingCurves tr(all.size()), ch(all.size());
     for (std::size_t p = 0; p < all.size(); ++p)
-      for (std::size_t l = 0; l < loads.size(); ++l) (l < data.size() ? tr : ch)[p].push_back(all[p][l]);
+      for (std::size_t l = 0; l < loads.size(); ++l) (l < n_train ? tr : ch)[p].push_back(all[p][l]);
     return std::pair{tr, ch};
   };
   // (named variables, not a structured binding: the lambdas below capture them, which clang 14 refuses)
   const auto base_runs = run(ring_cfg);
   const RingCurves& ring_train = base_runs.first;
   const RingCurves& ring_check = base_runs.second;
+  // The dilation channel when asked for (the simulator must keep the dilation too).
+  if (!o.dilation) data.resize(force_curves(data));
+  for (const auto& per : ring_train)
+    for (const auto& c : per)
+      if (o.dilation && c.dilation_m.size() != c.displacement_m.size())
+        throw DiagnosisError("the dilation channel needs the model's dilation, and the simulator keeps none");
+  const std::size_t n_force = force_curves(data);
+  r.dilation_channel = data.size() > n_force;
   const auto& ext0 = base.extensions;
   const ModelAt base_train = evaluate(ring_train, ext0, data);
-  const NoiseModel nm = noise_model(base_train, data);
+  NoiseModel nm = noise_model(base_train, data);
+  if (!o.packing_strength) nm.packing_cov(0, 0) = nm.packing_cov(0, 1) = nm.packing_cov(1, 0) = 0.0;
+  if (!o.packing_stiffness) nm.packing_cov(1, 1) = nm.packing_cov(0, 1) = nm.packing_cov(1, 0) = 0.0;
   const std::vector<int> all_loads(data.size(), 1);
+  // The data curves of the training loads `use_load` (both channels of each).
+  auto of_loads = [&](const std::vector<int>& use_load) {
+    std::vector<int> use(data.size());
+    for (std::size_t i = 0; i < data.size(); ++i) use[i] = use_load[data[i].curve];
+    return use;
+  };
   const Fit f0 = chi2_of(base_train, nm, data, all_loads);
-  for (const auto& d : data) r.n_points += double(d.x.size());
-  r.rho = nm.rho;
-  r.n_eff = std::max(1.0, r.n_points * (1.0 - nm.rho) / (1.0 + nm.rho));
-  const double scale = r.n_eff / r.n_points;
-  // chi2 per point reached x every data point of the loads used, scaled to independent points (a model
-  // whose recorded curve does not reach a point, e.g. one without compliance, is judged on the rest).
+  double points[2] = {0.0, 0.0}, scale[2] = {1.0, 1.0};
+  for (const auto& d : data) points[d.dilation] += double(d.x.size());
+  r.n_points = points[0] + points[1];
+  r.rho = nm.rho[0];
+  r.rho_dilation = nm.rho[1];
+  r.n_eff = 0.0;
+  for (int ch = 0; ch < 2; ++ch)
+    if (points[ch] > 0.0) {
+      const double n_eff = std::max(1.0, points[ch] * (1.0 - nm.rho[ch]) / (1.0 + nm.rho[ch]));
+      scale[ch] = n_eff / points[ch];
+      r.n_eff += n_eff;
+    }
+  r.strength_sd = std::sqrt(nm.packing_cov(0, 0));
+  r.stiffness_sd = std::sqrt(nm.packing_cov(1, 1));
+  // Per channel: chi2 per point reached x every data point of the curves used, scaled to independent
+  // points (a model whose recorded curve does not reach a point, e.g. one without compliance, is judged
+  // on the rest). The measured specimen's coefficients c on the packing directions u of the force,
+  // c ~ N(0, P), are marginalised (linear, so exactly; a rank-two term in the residual covariance):
+  // X = sum k chi2 - k^2 g^T (I + k P H)^-1 P g + ln det(I + k P H), g = sum r u / v, H = sum u u^T / v,
+  // k the force channel's scaling (docs/diagnosis.md, packing strength and stiffness).
   auto scaled = [&](const Fit& f, const std::vector<int>& use) {
-    double n = 0.0;
-    for (std::size_t l = 0; l < data.size(); ++l) n += use[l] ? double(data[l].x.size()) : 0.0;
-    return f.n ? f.chi2 / double(f.n) * n * scale : std::numeric_limits<double>::infinity();
+    double n[2] = {0.0, 0.0}, X = 0.0, k[2] = {0.0, 0.0};
+    for (std::size_t l = 0; l < data.size(); ++l) n[data[l].dilation] += use[l] ? double(data[l].x.size()) : 0.0;
+    for (int ch = 0; ch < 2; ++ch) {
+      if (n[ch] == 0.0) continue;
+      if (!f.n[ch]) return std::numeric_limits<double>::infinity();
+      k[ch] = n[ch] / double(f.n[ch]) * scale[ch];
+      X += k[ch] * f.chi2[ch];
+    }
+    const Eigen::Matrix2d& P = nm.packing_cov;
+    if (k[0] == 0.0 || P.isZero()) return X;
+    const Eigen::Matrix2d A = Eigen::Matrix2d::Identity() + k[0] * P * f.H;
+    return X - k[0] * k[0] * f.g.dot(A.partialPivLu().solve(P * f.g)) + std::log(A.determinant());
   };
   {
     double s = 0.0;
-    for (const auto& d : data) s += d.noise_sd * d.noise_sd / double(data.size());
+    for (std::size_t l = 0; l < n_force; ++l) s += data[l].noise_sd * data[l].noise_sd / double(n_force);
     r.noise_N = std::sqrt(s);
   }
-  r.log.push_back("base model: " + std::to_string(o.seeds.size()) + " packings, " + std::to_string(f0.n) +
-                  " points, lag-1 correlation " + short_number(nm.rho, 5) + " -> n_eff " + short_number(r.n_eff, 5) + ", data noise " +
-                  short_number(r.noise_N, 5) + " N, scaled chi2 " + short_number(scaled(f0, all_loads), 5));
+  r.log.push_back("base model: " + std::to_string(o.seeds.size()) + " packings, " + std::to_string(f0.n[0]) +
+                  " force points (lag-1 correlation " + short_number(nm.rho[0], 5) + ")" +
+                  (r.dilation_channel ? ", " + std::to_string(f0.n[1]) + " dilation points (" + short_number(nm.rho[1], 5) + ")" : std::string()) +
+                  " -> n_eff " + short_number(r.n_eff, 5) + ", packing strength sd " + short_number(r.strength_sd, 3) +
+                  ", data noise " + short_number(r.noise_N, 5) + " N, scaled chi2 " + short_number(scaled(f0, all_loads), 5));
 
   // Rolling resistance: DEM runs on the grid (plus the base value), interpolated linearly in between.
   std::vector<double> grid{base.extensions.rolling_resistance};
@@ -546,7 +656,7 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
 
   // Residuals of the base model by load and by displacement range; the curves for the report.
   const ModelAt ext_train = r.effect == "none" ? base_train : model(r.effect, r.value, false);
-  for (std::size_t l = 0; l < data.size(); ++l) {
+  for (std::size_t l = 0; l < n_force; ++l) {
     LoadResidual lr;
     lr.normal_load_N = data[l].load;
     const std::size_t n = data[l].x.size();
@@ -625,15 +735,15 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
     }
   } else {
     r.gain_on = "leave-one-load-out";
-    for (std::size_t l = 0; l < data.size(); ++l) {
+    for (std::size_t l = 0; l < n_force; ++l) {
       sq_err(base_train, data, l, sb, nb);
       if (!named) {
         sq_err(base_train, data, l, sa, na);
         continue;
       }
-      std::vector<int> use(data.size(), 1);
-      use[l] = 0;
-      const Scan s = fit(*named, use);
+      std::vector<int> use_load(n_train, 1);
+      use_load[data[l].curve] = 0;
+      const Scan s = fit(*named, of_loads(use_load));
       sq_err(model(r.effect, s.x_best, false), data, l, sa, na);
     }
   }

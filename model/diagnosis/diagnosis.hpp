@@ -16,6 +16,14 @@
 // independent points: X(theta) = chi2 n_eff / n. BIC = X + k ln n_eff (Schwarz 1978; k = 1 parameter per effect, 0 for none), so
 // delta_BIC(effect) = X(theta*) - X_none + ln n_eff. Rule: the effect with the lowest delta_BIC is
 // named when delta_BIC <= -10 ("very strong" evidence on the Kass & Raftery 1995 scale); else none.
+// Packing strength and stiffness: most of one packing's deviation from another is a factor on its whole
+// curve (a stronger or weaker bed at every load) and a stretch along the displacement (a stiffer or
+// softer bed). Every model, none included, is compared with the data as m_theta + c . u, u = (m_theta,
+// x dm_theta/dx), c ~ N(0, P), P from the base packings' own coefficients (x (1 + 1/K)); c enters
+// linearly, so it is marginalised exactly (a rank-two term in the residual covariance): an effect is
+// named for what a stronger, weaker, stiffer or softer bed cannot explain.
+// Dilation (Options::dilation, off by default): the measured dilation as a second channel beside the
+// force, with its own noise, packing scatter and n_eff.
 // ci95 (ci_method "profile_likelihood+packing_refits"): the profile-likelihood interval (the values
 // with X <= X(theta*) + 3.84, one parameter) widened in ln(value) by the packing share: each base
 // packing's deviation from the others' mean is added to the data and the fit repeated; with s_p the
@@ -50,6 +58,13 @@ struct Options {
   int pair_grid = 41;  // values per parameter in the joint fit of two effects (then refined once)
   int points_per_curve = 40;  // measured points used per curve (evenly spaced in displacement)
   double gradient_range_m = 1e-3;  // curve parts: the initial stiffness over 0 <= x <= this (calibration's step 1)
+  // Fit the measured dilation beside the force (a second channel, its own noise and correlation). Off by
+  // default: on the twin specimen the packings' dilation scatter swamps every effect (docs/diagnosis.md).
+  bool dilation = false;
+  // Marginalise the measured specimen's packing strength factor and its stiffness factor (the curve
+  // stretched along the displacement): docs/diagnosis.md, packing strength and stiffness.
+  bool packing_strength = true;
+  bool packing_stiffness = true;
 };
 
 // The method behind every ci95 (JSON `ci_method`).
@@ -121,6 +136,10 @@ struct Result {
   std::vector<LoadResidual> residuals;
   std::vector<CurveParts> curve_parts;  // per training load
   double n_points = 0.0, n_eff = 0.0, rho = 0.0, noise_N = 0.0;
+  bool dilation_channel = false;  // the dilation curves were fitted beside the force
+  double rho_dilation = 0.0;      // the dilation channel's lag-1 correlation
+  double strength_sd = 0.0;       // sd of the packing strength factor, from the base packings
+  double stiffness_sd = 0.0;      // sd of the packing stiffness factor (x stretch), from the base packings
   double rmse_before_N = 0.0, rmse_after_N = 0.0;
   std::string gain_on;  // "held-out data" or "leave-one-load-out"
   std::vector<std::vector<CurvePoint>> training_points;  // per load, for the report's plots

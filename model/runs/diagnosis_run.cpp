@@ -62,6 +62,7 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
     io::check_run_size(probe, o.force);
   });
   diagnosis::Options opt;
+  opt.dilation = o.dilation;
   opt.seeds.clear();
   for (int k = 0; k < o.packings; ++k) opt.seeds.push_back(cfg.box.seed + 100 + static_cast<unsigned>(k));
   const fs::path work = o.work.empty() ? fs::path(o.json_out + ".d") : fs::path(o.work);
@@ -105,7 +106,10 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
   j["rule"] = "name the effect with the lowest delta_BIC when it is <= " + std::to_string(opt.delta_bic_threshold) +
               "; BIC = chi2 n_eff / n + k ln n_eff, n_eff = n (1 - rho) / (1 + rho)";
   j["noise_model"] = {{"points", r.n_points}, {"n_eff", r.n_eff}, {"lag1_correlation", r.rho},
-                      {"data_noise_N", r.noise_N}, {"packings", opt.seeds}};
+                      {"data_noise_N", r.noise_N}, {"packings", opt.seeds},
+                      {"channels", r.dilation_channel ? json{"shear_force", "dilation"} : json{"shear_force"}},
+                      {"dilation_lag1_correlation", r.dilation_channel ? json(r.rho_dilation) : json(nullptr)},
+                      {"packing_strength_sd", r.strength_sd}, {"packing_stiffness_sd", r.stiffness_sd}};
   j["residuals"] = json::array();
   for (const auto& lr : r.residuals)
     j["residuals"].push_back({{"normal_load_N", lr.normal_load_N}, {"rmse_N", lr.rmse_N}, {"mean_N", lr.mean_N},
