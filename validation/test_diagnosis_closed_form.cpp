@@ -85,7 +85,7 @@ TEST_CASE("diagnosis: a packing stronger all over is the packing's strength, not
   SECTION("8 % stronger and nothing else: none") {
     const auto r = s.diagnose(0.08, 0.0);
     INFO("named " << r.effect << " = " << r.value << ", best delta_BIC " << r.candidates.front().delta_bic);
-    // Kills: the same, where the stronger packing is named box friction.
+    // Kills: a likelihood in which the stronger packing alone is named an effect.
     CHECK(r.effect == "none");
   }
 }
