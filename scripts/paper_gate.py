@@ -28,7 +28,7 @@ AREA_60 = math.pi * 0.030 ** 2
 AREA_64 = math.pi * 0.032 ** 2
 # Keys added after a kept run was made, with the value that keeps the earlier behaviour: a run without
 # the key ran as with this value (protocol.test_dt = 0: the test on protocol.dt, as before the key).
-ADDED_SINCE = [("[protocol]", "test_dt", "0.0"), ("[protocol]", "profile", "\"paper\"")]
+ADDED_SINCE = [("[protocol]", "test_dt", "0.0"), ("[protocol]", "profile", "\"paper\""), ("[series]", "normal_stresses", "[]")]
 
 
 def settings(path):

@@ -4,6 +4,7 @@
 // test must continue to exactly the uninterrupted records. Never a crash, never a silently different
 // result. The small rig of the golden run, stopped mid-shear.
 #include <catch2/catch.hpp>
+#include <unistd.h>  // getpid: per-process temporary names, so that parallel test runs do not collide
 
 #include <atomic>
 #include <filesystem>
@@ -45,7 +46,7 @@ TEST_CASE("a bit flipped anywhere in a checkpoint or a saved sample is refused, 
 
   // A checkpoint in the shear phase.
   const auto tmp = std::filesystem::temp_directory_path();
-  const std::string ckpt = (tmp / "shearbox_integrity.state").string();
+  const std::string ckpt = (tmp / ("shearbox_integrity." + std::to_string(getpid()) + ".state")).string();
   {
     dem::ShearTestState st = dem::start_shear_test(sample, cfg.box, cfg.normal_loads.at(0));
     std::atomic<bool> stop{false};
@@ -128,7 +129,7 @@ TEST_CASE("a saved sample keeps the rolling resistance it was made with", "[inte
   cfg.box.extensions.rolling_resistance = 0.3;
   cfg.box.extensions.wall_rolling_resistance = 0.2;
   const dem::Sample sample = dem::prepare_sample(cfg.box);
-  const std::string file = (std::filesystem::temp_directory_path() / "shearbox_rolling.sample").string();
+  const std::string file = (std::filesystem::temp_directory_path() / ("shearbox_rolling." + std::to_string(getpid()) + ".sample")).string();
   dem::io::save_sample(file, sample, dem::io::to_toml(cfg));
   const dem::Sample reloaded = dem::io::load_sample(file, nullptr);
   const auto& mats = reloaded.system.materials;

@@ -3,6 +3,7 @@
 // the tolerance only absorbs printing precision (10 digits). After an intended physics change,
 // regenerate with scripts/regenerate_golden.sh.
 #include <catch2/catch.hpp>
+#include <unistd.h>  // getpid: per-process temporary names, so that parallel test runs do not collide
 
 #include <atomic>
 #include <filesystem>
@@ -34,7 +35,7 @@ TEST_CASE("golden shear-box time series", "[regression]") {
   }
 
   // A saved and reloaded sample gives the same bits as the one kept in memory.
-  const std::string file = (std::filesystem::temp_directory_path() / "shearbox_regression.sample").string();
+  const std::string file = (std::filesystem::temp_directory_path() / ("shearbox_regression." + std::to_string(getpid()) + ".sample")).string();
   dem::io::save_sample(file, s, dem::io::to_toml(cfg));
   std::string made_with;
   const dem::Sample reloaded = dem::io::load_sample(file, &made_with);
@@ -65,7 +66,7 @@ TEST_CASE("a checkpointed, reloaded and continued shear test gives the same bits
   cfg.box.disk_sphere_radius = cfg.box.radius_min;
   const dem::Sample s = dem::prepare_sample(cfg.box);
   const dem::ShearResult r = dem::run_shear_test(s, cfg.box, cfg.normal_loads.at(0));
-  const std::string file = (std::filesystem::temp_directory_path() / "shearbox_checkpoint.state").string();
+  const std::string file = (std::filesystem::temp_directory_path() / ("shearbox_checkpoint." + std::to_string(getpid()) + ".state")).string();
   for (const std::uint64_t at : {std::uint64_t{1234}, std::uint64_t{9000}}) {
     dem::ShearTestState st = dem::start_shear_test(s, cfg.box, cfg.normal_loads.at(0));
     std::uint64_t calls = 0;

@@ -247,6 +247,17 @@ std::vector<Parameter> make_table() {
     p.set = [](C& c, const Value& v) { c.normal_loads = std::get<std::vector<double>>(v); };
     t.push_back(p);
   }
+  {
+    // Laboratories give the normal stress; it becomes a load on the shear area (series.area) as the file is
+    // read (io/shear_config.cpp), and the resolved configuration keeps the loads it made.
+    Parameter p = base("series", "normal_stresses", "kPa", Kind::number_list, R,
+                       "normal stresses on the shear area (series.area), instead of series.normal_loads: each becomes "
+                       "the load stress x area; the resolved configuration keeps the loads and an empty array here");
+    p.lo = 0.0, p.hi = 1e5, p.lo_open = true, p.empty_allowed = true;
+    p.get = [](const C& c) { return Value(c.normal_stresses); };
+    p.set = [](C& c, const Value& v) { c.normal_stresses = std::get<std::vector<double>>(v); };
+    t.push_back(p);
+  }
   t.push_back(integer("series", "seeds", 1, 100, R, "packings per load: seed, seed + 1, ...", [](auto& c) -> auto& { return c.seeds; }));
   {
     // A square or rectangular box has one shear area, its section: the key reads "box" for these shapes.
@@ -300,7 +311,9 @@ std::string Parameter::allowed() const {
       for (std::size_t k = 0; k < choices.size(); ++k) s += (k ? ", " : "") + choices[k];
       return s;
     }
-    case Kind::number_list: return "a non-empty array of distinct finite numbers in " + bracket(*this) + u;
+    case Kind::number_list:
+      return std::string(empty_allowed ? "an array (empty: not used)" : "a non-empty array") + " of distinct finite numbers in " +
+             bracket(*this) + u;
   }
   return "";
 }
@@ -321,7 +334,7 @@ std::string Parameter::refuse(const Value& v) const {
     }
     case Kind::number_list: {
       const auto& a = std::get<std::vector<double>>(v);
-      if (a.empty()) return "must be " + allowed();
+      if (a.empty() && !empty_allowed) return "must be " + allowed();
       for (std::size_t k = 0; k < a.size(); ++k) {
         if (!within(*this, a[k])) return "entry " + format_number(a[k]) + " must be " + allowed();
         for (std::size_t m = 0; m < k; ++m)

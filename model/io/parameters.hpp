@@ -29,6 +29,7 @@ struct Parameter {
   // Numbers, integers and list entries: finite, and within [lo, hi] (an open end excludes the bound).
   double lo = 0.0, hi = 0.0;
   bool lo_open = false, hi_open = false;
+  bool empty_allowed = false;        // Kind::number_list: an empty array is allowed (the key is not used)
   std::vector<std::string> choices;  // Kind::choice
   std::function<Value(const SeriesConfig&)> get;
   std::function<void(SeriesConfig&, const Value&)> set;

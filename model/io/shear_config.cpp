@@ -130,7 +130,22 @@ SeriesConfig read_series(const toml::table& root) {
     throw ConfigError("series.peak_window = " + std::to_string(c.peak_window) + " is not allowed: the shear makes only " +
                       std::to_string(static_cast<long long>(records)) + " record(s) (protocol.shear_distance / protocol.shear_speed / "
                       "protocol.record_interval); the window must not exceed them");
-  check_loads(c, c.normal_loads, "series.normal_loads");
+  // Normal stresses [kPa] become loads on the shear area (series.area, or the square's section). Given both,
+  // the reader cannot tell which one is meant.
+  if (!c.normal_stresses.empty()) {
+    const toml::table* series = tables[std::find(sections().begin(), sections().end(), "series") - sections().begin()];
+    if (series && series->contains("normal_loads"))
+      throw ConfigError("series.normal_stresses = " + format_value(*find_parameter("series.normal_stresses"), c.normal_stresses) +
+                        " and series.normal_loads = " + format_value(*find_parameter("series.normal_loads"), c.normal_loads) +
+                        " are both given: give the normal loads [N] or the normal stresses [kPa], not both");
+    const double area = shear_area(c);
+    c.normal_loads.clear();
+    for (double kpa : c.normal_stresses) c.normal_loads.push_back(kpa * 1e3 * area);
+    c.normal_stresses.clear();
+    check_loads(c, c.normal_loads, "series.normal_stresses, as loads on " + format_number(area) + " m^2,");
+  } else {
+    check_loads(c, c.normal_loads, "series.normal_loads");
+  }
   return c;
 }
 
@@ -196,6 +211,12 @@ std::string canonical_toml(const SeriesConfig& c) { return document(c, "", false
 
 SeriesConfig load_series(const std::string& file, const std::vector<std::string>& sets) {
   toml::table t = file.empty() ? parse_toml(default_shear_toml(), true) : parse_toml(file);
+  // Stresses set on the command line replace the loads of the file (or of the defaults), unless loads are set too.
+  auto set_on_command_line = [&](const std::string& key) {
+    return std::any_of(sets.begin(), sets.end(), [&](const std::string& s) { return s.rfind(key + "=", 0) == 0; });
+  };
+  if (set_on_command_line("series.normal_stresses") && !set_on_command_line("series.normal_loads"))
+    if (toml::table* series = t["series"].as_table()) series->erase("normal_loads");
   apply_overrides(t, sets);
   return read_series(t);
 }

@@ -14,6 +14,7 @@ namespace dem::io {
 struct SeriesConfig {
   ShearBoxConfig box;
   std::vector<double> normal_loads{200.0, 400.0, 600.0};  // [N]
+  std::vector<double> normal_stresses;  // [kPa] on the shear area, instead of the loads; read into them, then emptied
   int seeds = 1;                 // packings per load (seed, seed + 1, ...)
   std::string area = "d64";      // shear area for Mohr-Coulomb: "d64" (stated box), "d60" (what Table 3 implies), "box" (pi box_radius^2)
   int peak_window = 5;           // records in the centred moving average of the peak

@@ -50,6 +50,7 @@ TEST_CASE("configuration table: a changed value of any key round-trips through t
           "[verification]") {
   for (const auto& p : dem::io::parameters()) {
     INFO(p.name());
+    if (p.name() == "series.normal_stresses") continue;  // read into the loads (its own test below)
     dem::io::SeriesConfig c;
     // A cross-key rule: the test's step within 0.2 x the Rayleigh time (1e-3 of its range is beyond it).
     const auto v = p.name() == "protocol.test_dt" ? dem::io::Value(2e-5) : other_value(p, p.get(c));
@@ -89,4 +90,40 @@ TEST_CASE("configuration table: each refusal names the key, the value and what i
   CHECK(refusal("contact.law=\"nope\"").find("contact.law = \"nope\" is not allowed: must be one of: hertz_mindlin") == 0);
   CHECK(refusal("bonds.enabled=1") == "bonds.enabled = 1 is not allowed: expected true or false");
   CHECK(refusal("geometry.box_radius=\"wide\"").find("geometry.box_radius = 'wide' is not allowed: expected a number") == 0);
+}
+
+TEST_CASE("configuration table: normal stresses [kPa] become loads on the shear area; stresses and loads together are refused",
+          "[verification]") {
+  const double pi = std::acos(-1.0);
+  // The paper's cylinder on its stated 64 mm area and on the 60 mm one, and a 60 x 60 mm square on its
+  // section: a wrong area, or a Pa/kPa slip, changes every load.
+  const auto d64 = dem::io::load_series("", {"series.normal_stresses=[50.0, 100.0]"});
+  REQUIRE(d64.normal_loads.size() == 2);
+  CHECK(d64.normal_loads[0] == Approx(50e3 * pi * 0.032 * 0.032).epsilon(1e-12));
+  CHECK(d64.normal_loads[1] == Approx(100e3 * pi * 0.032 * 0.032).epsilon(1e-12));
+  CHECK(d64.normal_stresses.empty());
+  const auto d60 = dem::io::load_series("", {"series.area=\"d60\"", "series.normal_stresses=[50.0]"});
+  REQUIRE(d60.normal_loads.size() == 1);
+  CHECK(d60.normal_loads[0] == Approx(50e3 * pi * 0.030 * 0.030).epsilon(1e-12));
+  const auto square =
+      dem::io::load_series("", {"geometry.shape=\"square\"", "geometry.box_length=0.06", "series.normal_stresses=[55.5]"});
+  REQUIRE(square.normal_loads.size() == 1);
+  CHECK(square.normal_loads[0] == Approx(55.5e3 * 0.06 * 0.06).epsilon(1e-12));
+  // The resolved configuration keeps the loads, so it reads back to the same run.
+  const auto back = reread(dem::io::to_toml(d64));
+  CHECK(back.normal_loads == d64.normal_loads);
+  CHECK(dem::io::differing_keys(d64, back).empty());
+  // Stresses and loads in one file: the reader cannot tell which is meant.
+  std::string both = dem::io::default_shear_toml();
+  const auto at = both.find("normal_stresses = []");
+  REQUIRE(at != std::string::npos);
+  both.replace(at, 20, "normal_stresses = [50.0]");
+  CHECK_THROWS_WITH(reread(both), "series.normal_stresses = [50.0] and series.normal_loads = [200.0, 400.0, 600.0] are both "
+                                  "given: give the normal loads [N] or the normal stresses [kPa], not both");
+  // On the command line, stresses replace the file's loads, unless loads are set there too.
+  CHECK_THROWS_WITH(dem::io::load_series("", {"series.normal_stresses=[50.0]", "series.normal_loads=[100.0]"}),
+                    Catch::Contains("are both given"));
+  CHECK_THROWS_WITH(dem::io::load_series("", {"series.normal_stresses=[-5.0]"}),
+                    "series.normal_stresses = [-5.0] is not allowed: entry -5.0 must be an array (empty: not used) of "
+                    "distinct finite numbers in (0.0, 1e+05] [kPa]");
 }

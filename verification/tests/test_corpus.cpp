@@ -4,6 +4,7 @@
 // and so does a corpus file without an expectation. The fuzz targets (scripts/fuzz.sh) use the same
 // entry points and start from these files.
 #include <catch2/catch.hpp>
+#include <unistd.h>  // getpid: per-process temporary names, so that parallel test runs do not collide
 
 #include <filesystem>
 #include <fstream>
@@ -97,7 +98,7 @@ TEST_CASE("measured data in laboratory units: kPa and mm become N and m with the
 }
 
 TEST_CASE("measured data in several files: one file per load makes one data set, in load order", "[verification]") {
-  const fs::path dir = fs::temp_directory_path() / "shearbox_measured_files";
+  const fs::path dir = fs::temp_directory_path() / ("shearbox_measured_files." + std::to_string(getpid()));
   fs::create_directories(dir);
   auto write = [&](const char* name, const std::string& text) {
     std::ofstream(dir / name, std::ios::binary) << text;

@@ -2,6 +2,7 @@
 // binary appended zlib-compressed blocks that decode to the values written (a real VTK reader reads
 // the files of a series in apps/tests/vtk_reader_test.py).
 #include <catch2/catch.hpp>
+#include <unistd.h>  // getpid: per-process temporary names, so that parallel test runs do not collide
 #include <zlib.h>
 
 #include <cstdint>
@@ -55,7 +56,7 @@ TEST_CASE("VTK: particles, bonds and walls", "[verification]") {
   for (int k = 0; k < 3; ++k) s.particles.add(Vec3(0.01 * k, 0, 0), 0.004 + 0.001 * k, 2000.0, m, Vec3(0, 0, -1));
   add_bond(s.bonds, s.particles, 0, 1, {1e7, 1e7, 1e5, 1e5, 1e-3, false});
   s.walls.push_back(make_cylinder("ring", Vec3::Zero(), Vec3::UnitZ(), 0.03, 0.01, m));
-  const auto dir = std::filesystem::temp_directory_path() / "shearbox_vtk_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("shearbox_vtk_test." + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   io::write_particles_vtp((dir / "p.vtp").string(), s);
   io::write_bonds_vtp((dir / "b.vtp").string(), s);
