@@ -142,7 +142,7 @@ SeriesConfig read_series(const toml::table& root) {
     c.normal_loads.clear();
     for (double kpa : c.normal_stresses) c.normal_loads.push_back(kpa * 1e3 * area);
     c.normal_stresses.clear();
-    check_loads(c, c.normal_loads, "series.normal_stresses, as loads on " + format_number(area) + " m^2,");
+    check_loads(c, c.normal_loads, "series.normal_stresses (as loads on " + format_number(area) + " m^2)");
   } else {
     check_loads(c, c.normal_loads, "series.normal_loads");
   }

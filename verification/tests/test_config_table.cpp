@@ -123,6 +123,10 @@ TEST_CASE("configuration table: normal stresses [kPa] become loads on the shear 
   // On the command line, stresses replace the file's loads, unless loads are set there too.
   CHECK_THROWS_WITH(dem::io::load_series("", {"series.normal_stresses=[50.0]", "series.normal_loads=[100.0]"}),
                     Catch::Contains("are both given"));
+  // A stress whose load the disk cannot apply is refused under its own key.
+  CHECK_THROWS_WITH(dem::io::load_series("", {"series.normal_stresses=[50000.0]"}),
+                    Catch::StartsWith("series.normal_stresses (as loads on 0.0032169908772759") &&
+                        Catch::Contains("N is more than the disk can apply"));
   CHECK_THROWS_WITH(dem::io::load_series("", {"series.normal_stresses=[-5.0]"}),
                     "series.normal_stresses = [-5.0] is not allowed: entry -5.0 must be an array (empty: not used) of "
                     "distinct finite numbers in (0.0, 1e+05] [kPa]");
