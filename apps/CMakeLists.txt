@@ -164,14 +164,14 @@ endforeach()
 add_test(NAME cli.vtk_output_read_by_vtk
   COMMAND ${vtk_python} ${CMAKE_CURRENT_SOURCE_DIR}/tests/vtk_reader_test.py $<TARGET_FILE:shearbox>
           ${PROJECT_SOURCE_DIR}/data/golden/small.toml ${CMAKE_CURRENT_BINARY_DIR}/vtk_reader)
-set_tests_properties(cli.vtk_output_read_by_vtk PROPERTIES LABELS "verification;fast" TIMEOUT 900)  # minutes under the sanitizers
+set_tests_properties(cli.vtk_output_read_by_vtk PROPERTIES LABELS "verification;fast" TIMEOUT 900 COST 100)  # minutes under the sanitizers
 
 # A packing taken to LAMMPS: `shearbox export` read by Debian's `lmp` (read_data), dumped back and
 # compared atom by atom with the exported CSV (docs/user-guide.md, packings in and out).
 add_test(NAME cli.export_read_by_lammps
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/lammps_read_test.py $<TARGET_FILE:shearbox>
           ${PROJECT_SOURCE_DIR}/data/golden/small.toml ${CMAKE_CURRENT_BINARY_DIR}/lammps_read)
-set_tests_properties(cli.export_read_by_lammps PROPERTIES LABELS "verification;fast" TIMEOUT 900)
+set_tests_properties(cli.export_read_by_lammps PROPERTIES LABELS "verification;fast" TIMEOUT 900 COST 100)
 
 # The Python module and its pytest suite (docs/python.md).
 option(SHEARBOX_PYTHON "Build the Python module (needs pybind11-dev and python3-dev)" ON)

@@ -20,14 +20,16 @@ add_executable(validation_tests
 target_link_libraries(validation_tests PRIVATE dem_io dem_generated Catch2::Catch2)
 target_compile_definitions(validation_tests PRIVATE SHEARBOX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 include(Catch)
+# COST: about the seconds a test took in a clean-clone CI run, so that `ctest -j2` starts the longest first.
 discover_tests(validation_tests validation_cases "[validation]~[synthetic]~[twin]" validation medium)
 # The fast protocol's equivalence gate (docs/benchmarks.md): minutes each, so in the nightly tier.
 discover_tests(validation_tests protocol_equivalence_cases "[fast_protocol]" validation equivalence nightly)
+discovered_test_cost(protocol_equivalence_cases "fast protocol: the paper's specimen at 400 and 600 N" 200)
 # The synthetic-truth calibration (docs/calibration.md): the longest validation test, on its own with its time limit.
 add_test(NAME "calibration: synthetic truth recovered from DEM curves"
          COMMAND validation_tests "[synthetic]" --durations yes)
 set_tests_properties("calibration: synthetic truth recovered from DEM curves" PROPERTIES
-                     LABELS "validation;synthetic;nightly" TIMEOUT 3000)
+                     LABELS "validation;synthetic;nightly" TIMEOUT 3000 COST 1000)
 # The twin experiments of the diagnosis: 25 draws with hidden effects on the twin specimen. The diagnosis
 # is blocked on this gate (docs/diagnosis.md: 21 of 25 named, 2 of 5 clean draws named an effect,
 # parameters within 20 % in 13 of 18), so it is not part of the default test set, unchanged, until it passes:
@@ -44,8 +46,10 @@ if(SHEARBOX_BLOCKED_GATES)
                        LABELS "validation;equivalence;nightly" TIMEOUT 1800)
 endif()
 discover_tests(validation_tests regression_cases "[regression]" regression fast)
+discovered_test_cost(regression_cases "golden shear-box time series" 100)
 # Corrupt checkpoints and samples (docs/reliability.md): seconds, so also under the sanitizers.
 discover_tests(validation_tests integrity_cases "[integrity]" regression reliability fast)
+discovered_test_cost(integrity_cases "the test runner prepares and shears through the backend that is set, as many at once as it has slots" 100)
 
 # Reliability (docs/reliability.md): SIGKILL at a random moment (the seed is logged), SIGINT, then --resume:
 # outputs bit-identical to an uninterrupted run, finished tests never recomputed.
@@ -65,7 +69,7 @@ add_test(NAME "square box in lab units: synth, one file per stage, diagnose name
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/square_box_lab_units.sh $<TARGET_FILE:shearbox>
                  ${PROJECT_SOURCE_DIR}/data ${PROJECT_SOURCE_DIR}/scripts ${CMAKE_CURRENT_BINARY_DIR}/square_box_lab_units)
 set_tests_properties("square box in lab units: synth, one file per stage, diagnose names the hidden effect" PROPERTIES
-                     LABELS "validation;medium" TIMEOUT 900)
+                     LABELS "validation;medium" TIMEOUT 900 COST 100)
 
 # The MPI backend (docs/cluster.md): mpirun -n 3 gives the local run's bytes, for a series and a
 # calibration, also after a worker rank is killed or the whole job is stopped and resumed.
@@ -74,7 +78,7 @@ if(TARGET dem_cluster AND MPIEXEC_EXECUTABLE)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi_matches_local.sh $<TARGET_FILE:shearbox>
                    ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/mpi_matches_local)
   set_tests_properties("mpi: mpirun -n 3 gives the local run's bytes, also killed and resumed" PROPERTIES
-                       LABELS "validation;mpi;medium" TIMEOUT 900)
+                       LABELS "validation;mpi;medium" TIMEOUT 900 COST 150)
 endif()
 
 # Reliability, output folders: locks, refusal of non-empty folders, --overwrite through a staging
