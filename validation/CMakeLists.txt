@@ -49,7 +49,8 @@ discover_tests(validation_tests regression_cases "[regression]" regression fast)
 discovered_test_cost(regression_cases "golden shear-box time series" 100)
 # Corrupt checkpoints and samples (docs/reliability.md): seconds, so also under the sanitizers.
 discover_tests(validation_tests integrity_cases "[integrity]" regression reliability fast)
-discovered_test_cost(integrity_cases "the test runner prepares and shears through the backend that is set, as many at once as it has slots" 100)
+# (the longest test under the sanitizers: 339 s there, 18 s in the Release build)
+discovered_test_cost(integrity_cases "the test runner prepares and shears through the backend that is set, as many at once as it has slots" 400)
 
 # Reliability (docs/reliability.md): SIGKILL at a random moment (the seed is logged), SIGINT, then --resume:
 # outputs bit-identical to an uninterrupted run, finished tests never recomputed.
