@@ -4,6 +4,7 @@
 // effect sets (two effects hidden at once).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -175,5 +176,51 @@ TEST_CASE("diagnosis effect sets: two hidden effects are named together, one alo
     for (const auto& e : r.effect_sets) chosen += e.chosen;
     CHECK(chosen == 1);
     CHECK(r.effect_sets.size() == 1 + 4 + 6);  // none, four singles, six pairs
+  }
+}
+
+TEST_CASE("diagnosis: an effect smaller than what a base packing alone mimics is not named", "[validation]") {
+  // Base packings apart in strength, one of them 12 % above the others, with the packing factors left
+  // out: that packing, as the data against the other three, reads as box friction.
+  Setup s({{107, -0.02}, {108, -0.01}, {109, 0.01}, {110, 0.12}});
+  s.o.packing_strength = s.o.packing_stiffness = false;
+  SECTION("each null is the diagnosis of one base packing by the others") {
+    const auto r = s.diagnose(0.0, 0.0);
+    const auto& bf = *std::find_if(r.candidates.begin(), r.candidates.end(), [](const auto& c) { return c.effect == "box_friction"; });
+    REQUIRE(bf.null_delta_bic.size() == 4);
+    // Kills: a null fitted with the data's own packing left in the model, or another packing left out.
+    for (std::size_t p = 0; p < 4; ++p) {
+      auto inner = s.o;
+      inner.packing_null = false;
+      inner.seeds.erase(inner.seeds.begin() + static_cast<long>(p));
+      ShearBoxConfig packing = s.cfg.box;
+      packing.seed = s.o.seeds[p];
+      auto m = measured_from(s.sim, packing, s.loads, true);
+      const auto alone = diagnosis::diagnose(m, {}, s.cfg.box, inner, s.sim);
+      for (const auto& c : alone.candidates)
+        if (c.effect == "box_friction") CHECK(bf.null_delta_bic[p] == Approx(c.delta_bic).epsilon(1e-9));
+    }
+    CHECK(bf.threshold == *std::min_element(bf.null_delta_bic.begin(), bf.null_delta_bic.end()));
+    CHECK(bf.threshold < -10.0);  // the strong packing mimics box friction beyond the rule's -10
+  }
+  SECTION("box friction 0.06: named by the rule alone, not beside the null; 0.1 named by both") {
+    const double mu = 0.06;
+    s.o.packing_null = false;
+    const auto alone = s.diagnose(0.0, mu);
+    const auto& a = alone.candidates.front();
+    INFO("the rule alone: " << alone.effect << " = " << alone.value << ", delta_BIC " << a.delta_bic);
+    REQUIRE(alone.effect == "box_friction");
+    s.o.packing_null = true;
+    const auto r = s.diagnose(0.0, mu);
+    const auto& top = r.candidates.front();
+    INFO("with the null: " << r.effect << "; best " << top.effect << " delta_BIC " << top.delta_bic << ", threshold " << top.threshold);
+    // Kills: a null computed and not applied, or applied to another effect than the candidate's own.
+    CHECK(top.effect == "box_friction");
+    CHECK(top.delta_bic > top.threshold);
+    CHECK(r.effect == "none");
+    // Kills: a null so strict that it hides what the rule found (the data's own fit taken as the null).
+    const auto strong = s.diagnose(0.0, 0.1);
+    CHECK(strong.effect == "box_friction");
+    CHECK(strong.value == Approx(0.1).epsilon(0.05));
   }
 }

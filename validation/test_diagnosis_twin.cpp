@@ -35,6 +35,10 @@ long env_or(const char* name, long fallback) {
   const char* v = std::getenv(name);
   return v && *v ? std::strtol(v, nullptr, 10) : fallback;
 }
+// The lowest delta_BIC a base packing reached for the candidate's effect as the data (0: no null run).
+double lowest_null(const diagnosis::Candidate& c) {
+  return c.null_delta_bic.empty() ? 0.0 : *std::min_element(c.null_delta_bic.begin(), c.null_delta_bic.end());
+}
 calibration::Measured subset(const calibration::Measured& m, std::size_t from, std::size_t to) {
   calibration::Measured s;
   for (std::size_t k = from; k < to; ++k) {
@@ -81,13 +85,17 @@ TEST_CASE("twin experiments: the diagnosis finds the hidden effect, its size and
   dem::io::ProbeJournal journal(dem_sim, dir / "probes", cfg);
   calibration::Simulator& sim = dem_sim;
   diagnosis::Options o;  // packings 107 ... 110: seed + 100, as `shearbox diagnose --packings 4`
-  o.seeds = {cfg.box.seed + 100, cfg.box.seed + 101, cfg.box.seed + 102, cfg.box.seed + 103};
+  o.seeds.clear();
+  for (int k = 0; k < env_or("SHEARBOX_TWIN_PACKINGS", 4); ++k) o.seeds.push_back(cfg.box.seed + 100 + static_cast<unsigned>(k));
   // Studies of the method (docs/diagnosis.md, twin experiments), never the gate's setting:
-  // SHEARBOX_TWIN_STRENGTH=0 leaves out the packing strength factor, SHEARBOX_TWIN_DILATION=1 fits the dilation too.
+  // SHEARBOX_TWIN_STRENGTH=0 leaves out the packing strength factor, SHEARBOX_TWIN_DILATION=1 fits the dilation too,
+  // SHEARBOX_TWIN_PACKINGS=K runs K base packings.
   o.packing_strength = env_or("SHEARBOX_TWIN_STRENGTH", 1) != 0;
   o.packing_stiffness = env_or("SHEARBOX_TWIN_STIFFNESS", 1) != 0;
   o.dilation = env_or("SHEARBOX_TWIN_DILATION", 0) != 0;
-  std::printf("packing strength factor %s, dilation channel %s\n", o.packing_strength ? "on" : "off", o.dilation ? "on" : "off");
+  o.packing_null = env_or("SHEARBOX_TWIN_NULL", 1) != 0;  // SHEARBOX_TWIN_NULL=0: the rule's -10 alone
+  std::printf("packing strength factor %s, dilation channel %s, packings' null %s\n", o.packing_strength ? "on" : "off",
+              o.dilation ? "on" : "off", o.packing_null ? "on" : "off");
 
   std::map<std::string, std::map<std::string, int>> confusion;
   int right = 0, none_draws = 0, none_rejected = 0, named_right_effect = 0, within20 = 0;
@@ -125,9 +133,10 @@ TEST_CASE("twin experiments: the diagnosis finds the hidden effect, its size and
     }
     if (truth != "none") reductions.push_back(1.0 - r.rmse_after_N / r.rmse_before_N);
     std::printf("draw %2d: truth %-18s %-10.4g packing %5u noise %.3f -> %-18s %-10.4g [%.4g, %.4g] (fit alone [%.4g, %.4g])"
-                " dBIC %8.1f; held-out RMSE %.3f -> %.3f N\n",
+                " best %s dBIC %8.1f (its packings' null down to %.1f); held-out RMSE %.3f -> %.3f N\n",
                 d, truth.c_str(), value, c.seed, noise, r.effect.c_str(), r.value, r.ci_lo, r.ci_hi, r.fit_lo, r.fit_hi,
-                r.candidates.front().delta_bic, r.rmse_before_N, r.rmse_after_N);
+                r.candidates.front().effect.c_str(), r.candidates.front().delta_bic, lowest_null(r.candidates.front()),
+                r.rmse_before_N, r.rmse_after_N);
     std::fflush(stdout);
   }
   std::printf("\nconfusion (rows: truth, columns: named)\n%-20s", "");

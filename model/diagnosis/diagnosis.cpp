@@ -140,6 +140,41 @@ ModelAt blend(const ModelAt& a, const ModelAt& b, double w) {
   return m;
 }
 
+// The tests of one diagnosis, replayed: the packings' own null diagnoses a base packing with the others
+// as the model, which asks for tests already run (fewer packings, the training loads); they are
+// answered from here, never run again. Within one diagnosis the tests differ only by packing and
+// rolling resistance, so those two and the load are the key.
+class Replay : public calibration::Simulator {
+ public:
+  void keep(const std::vector<ShearBoxConfig>& packings, const std::vector<double>& loads,
+            const std::vector<std::vector<Curve>>& curves) {
+    for (std::size_t p = 0; p < packings.size(); ++p)
+      for (std::size_t l = 0; l < loads.size(); ++l)
+        tests_.push_back({packings[p].seed, packings[p].extensions.rolling_resistance, loads[l], curves[p][l]});
+  }
+  Sample sample(const ShearBoxConfig&) override { throw std::logic_error("the packings' null prepares no sample"); }
+  std::vector<std::vector<Curve>> shear(const std::vector<ShearBoxConfig>& packings, const std::vector<double>& loads) override {
+    std::vector<std::vector<Curve>> out(packings.size());
+    for (std::size_t p = 0; p < packings.size(); ++p)
+      for (double load : loads) {
+        const Test* found = nullptr;
+        for (const auto& t : tests_)
+          if (t.seed == packings[p].seed && t.rolling == packings[p].extensions.rolling_resistance && t.load == load) found = &t;
+        if (!found) throw std::logic_error("the packings' null asked for a test the diagnosis did not run");
+        out[p].push_back(found->curve);
+      }
+    return out;
+  }
+
+ private:
+  struct Test {
+    unsigned seed;
+    double rolling, load;
+    Curve curve;
+  };
+  std::vector<Test> tests_;
+};
+
 // The packing directions of a model's force curve at point k (docs/diagnosis.md, packing strength and
 // stiffness): u0 = m (the bed stronger or weaker by a factor) and u1 = x dm/dx (the curve stretched
 // along x: the bed stiffer or softer), the slope by central differences over the data points.
@@ -342,10 +377,13 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
   std::vector<double> loads;
   for (const auto& c : train.curves) loads.push_back(c.normal_load_N);
   for (const auto& c : check.curves) loads.push_back(c.normal_load_N);
+  Replay replay;                   // every test run, for the packings' own null
   ShearBoxConfig ring_cfg = base;  // the DEM part; the load train is applied to its curves
   ring_cfg.extensions.machine_compliance = ring_cfg.extensions.seating_offset = ring_cfg.extensions.box_friction = 0.0;
   auto run = [&](const ShearBoxConfig& c) {
-    const auto all = sim.shear(calibration::with_packings(c, o.seeds), loads);
+    const auto packings = calibration::with_packings(c, o.seeds);
+    const auto all = sim.shear(packings, loads);
+    replay.keep(packings, loads, all);
     RingCurves tr(all.size()), ch(all.size());
     for (std::size_t p = 0; p < all.size(); ++p)
       for (std::size_t l = 0; l < loads.size(); ++l) (l < n_train ? tr : ch)[p].push_back(all[p][l]);
@@ -551,17 +589,58 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
     const auto xs = scan_values(e);
     const auto ms = models_of(e, xs);
     const Scan s = scan(xs, ms, data, all_loads);
-    Candidate c{e.name, s.x_best, s.lo, s.hi, s.best - X0 + std::log(r.n_eff)};
+    Candidate c;
+    c.effect = e.name;
+    c.value = s.x_best;
+    c.ci_lo = s.lo;
+    c.ci_hi = s.hi;
+    c.delta_bic = s.best - X0 + std::log(r.n_eff);
     packing_refits(e, xs, ms, s, c);
     r.candidates.push_back(c);
     r.log.push_back("candidate " + e.name + " = " + short_number(c.value, 5) + " " + e.unit + " [" + short_number(c.ci_lo, 5) + ", " +
                     short_number(c.ci_hi, 5) + "] (fit alone [" + short_number(c.fit_lo, 5) + ", " + short_number(c.fit_hi, 5) +
                     "], packing sd of ln(value) " + short_number(c.packing_sd_log, 3) + "): delta_BIC " + short_number(c.delta_bic, 5));
   }
+  // The packings' own null: each base packing's training curves (through the base's load train) as the
+  // data, the other packings as the model, the same fit of every effect.
+  for (auto& c : r.candidates) c.threshold = o.delta_bic_threshold;
+  if (o.packing_null && o.seeds.size() >= 3) {
+    Options inner = o;
+    inner.packing_null = false;
+    inner.effect_pairs = false;
+    for (std::size_t p = 0; p < o.seeds.size(); ++p) {
+      inner.seeds.clear();
+      for (std::size_t q = 0; q < o.seeds.size(); ++q)
+        if (q != p) inner.seeds.push_back(o.seeds[q]);
+      Measured as_data;
+      for (std::size_t l = 0; l < n_train; ++l) {
+        const Curve& q = ring_train[p][l];
+        const RecordedCurve rec = record_through_load_train(ext0, loads[l], q.displacement_m, q.shear_force_N, q.dilation_m);
+        as_data.normal_loads_N.push_back(loads[l]);
+        as_data.curves.push_back({loads[l], rec.displacement_m, rec.shear_force_N, rec.dilation_m});
+      }
+      const Result null = diagnose(as_data, Measured{}, base, inner, replay);
+      for (auto& c : r.candidates)
+        for (const auto& n : null.candidates)
+          if (n.effect == c.effect) {
+            c.null_delta_bic.push_back(n.delta_bic);
+            c.threshold = std::min(c.threshold, n.delta_bic);
+          }
+    }
+    for (const auto& c : r.candidates) {
+      std::string v;
+      for (double n : c.null_delta_bic) v += (v.empty() ? "" : ", ") + short_number(n, 4);
+      r.log.push_back("packings' null of " + c.effect + ": delta_BIC " + v + " -> threshold " + short_number(c.threshold, 5));
+    }
+  }
   std::sort(r.candidates.begin(), r.candidates.end(),
             [](const Candidate& a, const Candidate& b) { return a.delta_bic < b.delta_bic; });
-  const Candidate& top = r.candidates.front();
-  if (top.delta_bic <= o.delta_bic_threshold) {
+  // Named: the best candidate that reaches its threshold (the rule's, and its packings' null).
+  const Candidate* pass = nullptr;
+  for (const auto& c : r.candidates)
+    if (!pass && c.delta_bic <= c.threshold) pass = &c;
+  const Candidate& top = pass ? *pass : r.candidates.front();
+  if (pass) {
     r.effect = top.effect;
     r.parameter_name = top.effect;
     r.value = top.value;
@@ -570,17 +649,23 @@ Result diagnose(const Measured& train, const Measured& check, const ShearBoxConf
     r.fit_lo = top.fit_lo;
     r.fit_hi = top.fit_hi;
     r.packing_sd_log = top.packing_sd_log;
-    r.log.push_back("named " + top.effect + ": delta_BIC " + short_number(top.delta_bic, 5) + " <= " + short_number(o.delta_bic_threshold, 5));
+    r.log.push_back("named " + top.effect + ": delta_BIC " + short_number(top.delta_bic, 5) + " <= " + short_number(top.threshold, 5));
   } else {
     r.log.push_back("none: the best candidate (" + top.effect + ", delta_BIC " + short_number(top.delta_bic, 5) +
-                    ") does not reach " + short_number(o.delta_bic_threshold, 5));
+                    ") does not reach " + short_number(top.threshold, 5) + ", nor does any other its own");
   }
 
   // Effect sets (docs/diagnosis.md, two effects at once): every pair fitted together on a log grid of
   // pair_grid values per parameter, refined once around its best cell; BIC with k = 2. The pair is
   // chosen over the single choice (none: delta_BIC 0) only when its delta_BIC is lower by the rule's
   // margin again: the second parameter must earn "very strong" evidence of its own.
-  {
+  if (!o.effect_pairs) {
+    r.effect_sets.push_back({{}, {}, 0.0, r.effect == "none"});
+    for (const auto& c : r.candidates) r.effect_sets.push_back({{c.effect}, {c.value}, c.delta_bic, c.effect == r.effect});
+    std::sort(r.effect_sets.begin(), r.effect_sets.end(),
+              [](const EffectSet& x, const EffectSet& y) { return x.delta_bic < y.delta_bic; });
+    if (r.effect != "none") r.effect_set = {r.effect};
+  } else {
     const auto cat = effects();
     auto model_set = [&](const std::vector<std::string>& names, const std::vector<double>& values) {
       ShearBoxConfig c = base;

@@ -16,6 +16,9 @@
 // independent points: X(theta) = chi2 n_eff / n. BIC = X + k ln n_eff (Schwarz 1978; k = 1 parameter per effect, 0 for none), so
 // delta_BIC(effect) = X(theta*) - X_none + ln n_eff. Rule: the effect with the lowest delta_BIC is
 // named when delta_BIC <= -10 ("very strong" evidence on the Kass & Raftery 1995 scale); else none.
+// The packings' own null: with each base packing in turn as the data and the other K - 1 as the model,
+// the same fit gives each effect's delta_BIC where no effect is (a packing's deviation alone); the
+// effect must also beat the lowest of these, so the rule's threshold is min(-10, null_1, ..., null_K).
 // Packing strength and stiffness: most of one packing's deviation from another is a factor on its whole
 // curve (a stronger or weaker bed at every load) and a stretch along the displacement (a stiffer or
 // softer bed). Every model, none included, is compared with the data as m_theta + c . u, u = (m_theta,
@@ -65,6 +68,11 @@ struct Options {
   // stretched along the displacement): docs/diagnosis.md, packing strength and stiffness.
   bool packing_strength = true;
   bool packing_stiffness = true;
+  // The packings' own null (docs/diagnosis.md, the packings' own null): each base packing in turn is the
+  // data and the others the model; an effect is named only when its delta_BIC is below what every one
+  // of them reached for it. Needs at least 3 packings.
+  bool packing_null = true;
+  bool effect_pairs = true;  // fit every pair of effects (effect_sets); off, only none and the singles
 };
 
 // The method behind every ci95 (JSON `ci_method`).
@@ -76,6 +84,8 @@ struct Candidate {
   double delta_bic = 0.0;
   double fit_lo = 0.0, fit_hi = 0.0;  // the profile-likelihood interval alone
   double packing_sd_log = 0.0;        // s_p: the spread of ln(value) over the packing refits
+  std::vector<double> null_delta_bic;  // the effect's delta_BIC with each base packing as the data
+  double threshold = 0.0;              // what delta_BIC must reach: the rule's, or below every null
 };
 
 // Effects fitted together: none (no names), one effect, or a pair; ranked by delta_BIC (k = number of

@@ -93,7 +93,8 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
   j["candidates"] = json::array();
   for (const auto& c : r.candidates)
     j["candidates"].push_back({{"effect", c.effect}, {"delta_bic", c.delta_bic},
-                               {"parameter", parameter_json(c.effect, c.value, c.ci_lo, c.ci_hi, c.fit_lo, c.fit_hi, c.packing_sd_log)}});
+                               {"parameter", parameter_json(c.effect, c.value, c.ci_lo, c.ci_hi, c.fit_lo, c.fit_hi, c.packing_sd_log)},
+                               {"null_delta_bic", c.null_delta_bic}, {"threshold", c.threshold}});
   // Effect sets, best first: {names, parameters [{name, value}], delta_bic, chosen}; effect_set: the chosen names.
   j["effects"] = json::array();
   for (const auto& e : r.effect_sets) {
@@ -103,7 +104,10 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
   }
   j["effect_set"] = r.effect_set;
   j["gain"] = {{"rmse_before_N", r.rmse_before_N}, {"rmse_after_N", r.rmse_after_N}, {"on", r.gain_on}};
-  j["rule"] = "name the effect with the lowest delta_BIC when it is <= " + std::to_string(opt.delta_bic_threshold) +
+  j["rule"] = "name the effect with the lowest delta_BIC among those at or below their threshold: " +
+              std::to_string(opt.delta_bic_threshold) +
+              (opt.packing_null && opt.seeds.size() >= 3 ? ", and below the effect's delta_BIC with each base packing as the data (null_delta_bic)"
+                                                         : std::string()) +
               "; BIC = chi2 n_eff / n + k ln n_eff, n_eff = n (1 - rho) / (1 + rho)";
   j["noise_model"] = {{"points", r.n_points}, {"n_eff", r.n_eff}, {"lag1_correlation", r.rho},
                       {"data_noise_N", r.noise_N}, {"packings", opt.seeds},
@@ -166,10 +170,11 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
     rep << line;
   }
   rep << "  (post-peak: mean of measured - base after the measured peak; none when the data peak in the last tenth)\n";
-  rep << "\nCandidates (delta_BIC < 0 favours the effect; named when <= " << opt.delta_bic_threshold << ")\n";
+  rep << "\nCandidates (delta_BIC < 0 favours the effect; named when <= its threshold: " << opt.delta_bic_threshold
+      << ", or the lowest delta_BIC a base packing reached for it as the data)\n";
   for (const auto& c : r.candidates) {
-    std::snprintf(line, sizeof line, "  %-20s delta_BIC %10.2f   value %.4g  ci95 [%.4g, %.4g] (fit alone [%.4g, %.4g])\n",
-                  c.effect.c_str(), c.delta_bic, c.value, c.ci_lo, c.ci_hi, c.fit_lo, c.fit_hi);
+    std::snprintf(line, sizeof line, "  %-20s delta_BIC %10.2f   threshold %9.2f   value %.4g  ci95 [%.4g, %.4g] (fit alone [%.4g, %.4g])\n",
+                  c.effect.c_str(), c.delta_bic, c.threshold, c.value, c.ci_lo, c.ci_hi, c.fit_lo, c.fit_hi);
     rep << line;
   }
   rep << "\nEffect sets, best first (a pair is chosen when its delta_BIC is " << -opt.delta_bic_threshold
