@@ -30,9 +30,10 @@ add_test(NAME "calibration: synthetic truth recovered from DEM curves"
          COMMAND validation_tests "[synthetic]" --durations yes)
 set_tests_properties("calibration: synthetic truth recovered from DEM curves" PROPERTIES
                      LABELS "validation;synthetic;nightly" TIMEOUT 3000 COST 1000)
-# The twin experiments of the diagnosis: 25 draws with hidden effects on the twin specimen. The diagnosis
-# is blocked on this gate (docs/diagnosis.md: 21 of 25 named, 2 of 5 clean draws named an effect,
-# parameters within 20 % in 13 of 18), so it is not part of the default test set, unchanged, until it passes:
+# The twin experiments of the diagnosis: 25 draws with hidden effects on the twin specimen, eight base
+# packings. The diagnosis is blocked on this gate: it passes on its seed, but of two more seeds one names a
+# clean draw (1 of 5) and one fits 13 of 19 parameters within 20 % (docs/diagnosis.md, a threshold for
+# eight packings), so it is not part of the default test set, unchanged, until it passes on any seed:
 #   cmake -S . -B build -DSHEARBOX_BLOCKED_GATES=ON && ctest --test-dir build -L twin --output-on-failure
 option(SHEARBOX_BLOCKED_GATES "Register the gated tests that do not pass yet (the diagnosis' twin experiments, the fast protocol's bias)" OFF)
 if(SHEARBOX_BLOCKED_GATES)

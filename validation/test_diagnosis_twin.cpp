@@ -35,6 +35,10 @@ long env_or(const char* name, long fallback) {
   const char* v = std::getenv(name);
   return v && *v ? std::strtol(v, nullptr, 10) : fallback;
 }
+double env_real_or(const char* name, double fallback) {
+  const char* v = std::getenv(name);
+  return v && *v ? std::strtod(v, nullptr) : fallback;
+}
 // The lowest delta_BIC a base packing reached for the candidate's effect as the data (0: no null run).
 double lowest_null(const diagnosis::Candidate& c) {
   return c.null_delta_bic.empty() ? 0.0 : *std::min_element(c.null_delta_bic.begin(), c.null_delta_bic.end());
@@ -84,18 +88,24 @@ TEST_CASE("twin experiments: the diagnosis finds the hidden effect, its size and
   runner::TestRunner dem_sim(2);
   dem::io::ProbeJournal journal(dem_sim, dir / "probes", cfg);
   calibration::Simulator& sim = dem_sim;
-  diagnosis::Options o;  // packings 107 ... 110: seed + 100, as `shearbox diagnose --packings 4`
+  // The twin specimen's setting, as `shearbox diagnose --packings 8 --threshold -3.5`: packings 107 ... 114
+  // (seed + 100 ...), and the threshold chosen for eight packings on draws of seed 20261214, which
+  // the gate does not use (docs/diagnosis.md, a threshold for eight packings).
+  diagnosis::Options o;
+  o.delta_bic_threshold = -3.5;
   o.seeds.clear();
-  for (int k = 0; k < env_or("SHEARBOX_TWIN_PACKINGS", 4); ++k) o.seeds.push_back(cfg.box.seed + 100 + static_cast<unsigned>(k));
+  for (int k = 0; k < env_or("SHEARBOX_TWIN_PACKINGS", 8); ++k) o.seeds.push_back(cfg.box.seed + 100 + static_cast<unsigned>(k));
   // Studies of the method (docs/diagnosis.md, twin experiments), never the gate's setting:
   // SHEARBOX_TWIN_STRENGTH=0 leaves out the packing strength factor, SHEARBOX_TWIN_DILATION=1 fits the dilation too,
-  // SHEARBOX_TWIN_PACKINGS=K runs K base packings.
+  // SHEARBOX_TWIN_PACKINGS=K runs K base packings, SHEARBOX_TWIN_THRESHOLD=T names at delta_BIC <= T.
   o.packing_strength = env_or("SHEARBOX_TWIN_STRENGTH", 1) != 0;
   o.packing_stiffness = env_or("SHEARBOX_TWIN_STIFFNESS", 1) != 0;
   o.dilation = env_or("SHEARBOX_TWIN_DILATION", 0) != 0;
-  o.packing_null = env_or("SHEARBOX_TWIN_NULL", 1) != 0;  // SHEARBOX_TWIN_NULL=0: the rule's -10 alone
-  std::printf("packing strength factor %s, dilation channel %s, packings' null %s\n", o.packing_strength ? "on" : "off",
-              o.dilation ? "on" : "off", o.packing_null ? "on" : "off");
+  o.packing_null = env_or("SHEARBOX_TWIN_NULL", 1) != 0;  // SHEARBOX_TWIN_NULL=0: the rule's threshold alone
+  o.delta_bic_threshold = env_real_or("SHEARBOX_TWIN_THRESHOLD", o.delta_bic_threshold);  // as diagnose --threshold
+  std::printf("packing strength factor %s, dilation channel %s, packings' null %s, %zu base packings, threshold %g\n",
+              o.packing_strength ? "on" : "off", o.dilation ? "on" : "off", o.packing_null ? "on" : "off", o.seeds.size(),
+              o.delta_bic_threshold);
 
   std::map<std::string, std::map<std::string, int>> confusion;
   int right = 0, none_draws = 0, none_rejected = 0, named_right_effect = 0, within20 = 0;
@@ -151,9 +161,10 @@ TEST_CASE("twin experiments: the diagnosis finds the hidden effect, its size and
   const double median_reduction = reductions.empty() ? 0.0 : reductions[reductions.size() / 2];
   std::sort(widths.begin(), widths.end());
   const double median_width = widths.empty() ? 0.0 : widths[widths.size() / 2];
-  std::printf("right effect %d / %d; none rejected %d / %d; parameter within 20 %% in %d / %d correctly named; "
-              "median held-out RMSE reduction over the effect draws %.1f %%\n",
-              right, draws, none_rejected, none_draws, within20, named_right_effect, 100 * median_reduction);
+  std::printf("right effect %d / %d single-effect draws (%d / %d with the clean ones); none rejected %d / %d; "
+              "parameter within 20 %% in %d / %d correctly named; median held-out RMSE reduction over the effect draws %.1f %%\n",
+              named_right_effect, draws - none_draws, right, draws, none_rejected, none_draws, within20, named_right_effect,
+              100 * median_reduction);
 
   // Compound draws (measured and reported, not gated): two effects hidden together.
   const int compound = static_cast<int>(env_or("SHEARBOX_TWIN_COMPOUND", 5));
@@ -187,7 +198,7 @@ TEST_CASE("twin experiments: the diagnosis finds the hidden effect, its size and
               "single and clean draws (not gated)\n",
               both, compound, at_least_one, compound, pair_in_single, draws);
 
-  CHECK(right >= 0.85 * draws);
+  CHECK(named_right_effect >= 0.85 * (draws - none_draws));  // of the single-effect draws, the clean ones apart
   CHECK(none_rejected <= 0.10 * none_draws);
   CHECK(within20 >= 0.80 * named_right_effect);
   CHECK(median_reduction >= 0.20);

@@ -47,6 +47,8 @@ Runner add_diagnose(CLI::App& app) {
   sub->add_option("--set", o->sets, "Override a key of the base (repeatable)");
   sub->add_option("--json", o->json_out, "Result JSON (the report, residual CSV and plot go beside it)")->required();
   sub->add_option("--packings", o->packings, "Packings of the base model, the noise floor (seeds base+100 ...; default 4)");
+  sub->add_option("--threshold", o->threshold,
+                  "delta_BIC an effect (and a second one) must reach to be named, -100 ... -2 (default -10; docs/diagnosis.md)");
   sub->add_flag("--dilation", o->dilation, "Fit the measured dilation_m beside the force (every training curve needs it)");
   sub->add_option("--work", o->work, "Probe journal folder (default OUT.json.d); rerun the command to resume");
   sub->add_flag("--force", o->force, "Run even when the memory or run-time estimate is beyond the guard's limit");

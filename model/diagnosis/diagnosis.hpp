@@ -15,10 +15,11 @@
 // v_theta from the candidate's own packings, since an effect can change the scatter), scaled to
 // independent points: X(theta) = chi2 n_eff / n. BIC = X + k ln n_eff (Schwarz 1978; k = 1 parameter per effect, 0 for none), so
 // delta_BIC(effect) = X(theta*) - X_none + ln n_eff. Rule: the effect with the lowest delta_BIC is
-// named when delta_BIC <= -10 ("very strong" evidence on the Kass & Raftery 1995 scale); else none.
+// named when delta_BIC <= the threshold (Options::delta_bic_threshold: -10, "very strong" evidence on the
+// Kass & Raftery 1995 scale, unless chosen otherwise, as for eight packings in docs/diagnosis.md); else none.
 // The packings' own null: with each base packing in turn as the data and the other K - 1 as the model,
 // the same fit gives each effect's delta_BIC where no effect is (a packing's deviation alone); the
-// effect must also beat the lowest of these, so the rule's threshold is min(-10, null_1, ..., null_K).
+// effect must also beat the lowest of these, so the rule's threshold is min(threshold, null_1, ..., null_K).
 // Packing strength and stiffness: most of one packing's deviation from another is a factor on its whole
 // curve (a stronger or weaker bed at every load) and a stretch along the displacement (a stiffer or
 // softer bed). Every model, none included, is compared with the data as m_theta + c . u, u = (m_theta,

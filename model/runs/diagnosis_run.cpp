@@ -51,6 +51,10 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
     }
     if (o.packings < 2 || o.packings > 20)
       throw io::ConfigError("--packings " + std::to_string(o.packings) + " is not allowed: 2 ... 20");
+    if (!(o.threshold >= -100.0 && o.threshold <= -2.0))
+      throw io::ConfigError("--threshold " + (std::ostringstream{} << o.threshold).str() +
+                            " is not allowed: a delta_BIC from -100 to -2 (-2 ... -6 is 'positive', below -10 'very strong' "
+                            "evidence on the Kass & Raftery scale)");
     if (!check.normal_loads_N.empty() && check.curves.empty())
       throw io::ConfigError("--check " + o.check + ": held-out data must be curves, not peaks");
     io::SeriesConfig probe = cfg;  // one probe's tests: every training and held-out load on every packing
@@ -63,6 +67,7 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
   });
   diagnosis::Options opt;
   opt.dilation = o.dilation;
+  opt.delta_bic_threshold = o.threshold;
   opt.seeds.clear();
   for (int k = 0; k < o.packings; ++k) opt.seeds.push_back(cfg.box.seed + 100 + static_cast<unsigned>(k));
   const fs::path work = o.work.empty() ? fs::path(o.json_out + ".d") : fs::path(o.work);

@@ -18,6 +18,7 @@ struct DiagnoseOptions {
   std::string check, config, json_out, work;  // --check, --config, --json, --work
   std::vector<std::string> sets;                        // --set
   int packings = 4;                                     // --packings
+  double threshold = -10.0;                             // --threshold: delta_BIC an effect must reach
   bool dilation = false;                                // --dilation
   bool force = false;                                   // --force
 };
