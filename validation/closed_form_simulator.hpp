@@ -4,7 +4,8 @@
 // P = (c0 + (tan_phi_per_mu mu) L + b R_B^2) (1 + e_s) (no bond term with bonds off), as the DEM's trends are (stiffer with G and
 // the load, stronger with the bond radius and the friction); e_s is a fixed packing-to-packing
 // scatter of the whole curve, g_s one of the initial gradient alone (k x (1 + g_s); 0 unless set). The
-// dilation rises as dilatancy x x, the same for every packing. Its sample is two bonded spheres whose contact radii overlap by du_s (the stretch allowance).
+// dilation rises as dilatancy x x, the same for every packing; probe_noise multiplies a probe's peaks
+// (a realisation's own noise, as the DEM's). Its sample is two bonded spheres whose contact radii overlap by du_s (the stretch allowance).
 #include <cmath>
 #include <functional>
 #include <vector>
@@ -22,12 +23,14 @@ class ClosedFormSimulator : public calibration::Simulator {
   std::function<double(unsigned)> scatter = [](unsigned seed) { return 0.03 * std::sin(1.7 * seed); };  // +-3 %
   std::function<double(unsigned)> stiffness_scatter = [](unsigned) { return 0.0; };
   std::function<double(unsigned)> stretch_allowance = [](unsigned) { return 1e-3; };  // du [m]
+  // A probe's own realisation: its peaks times 1 + probe_noise(configuration) (0 unless set).
+  std::function<double(const ShearBoxConfig&)> probe_noise = [](const ShearBoxConfig&) { return 0.0; };
 
   // The closed form of the peak and of the initial gradient.
   double peak(const ShearBoxConfig& c, double L) const {
     const double R = c.bond.radius_is_factor ? c.bond.radius * c.radius_min : c.bond.radius;
     const double bonds = c.bonds_enabled ? b_bond * R * R : 0.0;  // a cohesionless soil: no bond term
-    return (c0 + tan_phi_per_mu * c.friction_particle * L + bonds) * (1.0 + scatter(c.seed));
+    return (c0 + tan_phi_per_mu * c.friction_particle * L + bonds) * (1.0 + scatter(c.seed)) * (1.0 + probe_noise(c));
   }
   double gradient(const ShearBoxConfig& c, double L) const {
     return k_gradient * c.soil.shear_modulus() * (1.0 + scatter(c.seed)) * (1.0 + stiffness_scatter(c.seed)) * (1.0 + 0.002 * L);

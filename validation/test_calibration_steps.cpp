@@ -3,6 +3,7 @@
 // would catch.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "calibration/steps.hpp"
@@ -166,14 +167,67 @@ TEST_CASE("step 5 at one load: the root of the peak mismatch", "[validation]") {
 TEST_CASE("step 5 by least squares: the minimum of the squared peak errors over the loads", "[validation]") {
   auto sim = balanced();
   const double R = 2.3e-3;
-  const Measured m = measured_from(sim, truth_with(R), loads, false);
-  Calibration k = begin_calibration(m, defaults, options(), sim);
-  step5_bond_radius(k);
-  CHECK(k.current.bond.radius == Approx(R).epsilon(1e-4));
-  // Every probe is kept by radius, and the data's own radius is among the probed range.
-  REQUIRE(k.result.bond_radius_response.size() >= 3);
-  CHECK(k.result.bond_radius_response.front().bond_radius_m < R);
-  CHECK(k.result.bond_radius_response.back().bond_radius_m > R);
+  {
+    // Every probe's curve peaks within the shear (12 mm): the packing-mean peak is exactly
+    // a + b R_B^2, which the pooled quadratic in (R_B/R_0)^2 - 1 represents, so the answer is exact
+    // (kills a quadratic in ln R_B, 4e-4 off here, and a pooled fit of the wrong probes).
+    ShearBoxConfig truth = truth_with(R), base = defaults;
+    truth.shear_distance = base.shear_distance = 12e-3;
+    const Measured m = measured_from(sim, truth, loads, false);
+    Calibration k = begin_calibration(m, base, options(), sim);
+    step5_bond_radius(k);
+    CHECK(k.current.bond.radius == Approx(R).epsilon(1e-5));
+    CHECK(k.result.bond_radius_brent_m == Approx(R).epsilon(1e-4));
+    // Every probe is kept by radius, and the data's own radius is among the probed range.
+    REQUIRE(k.result.bond_radius_response.size() >= 3);
+    CHECK(k.result.bond_radius_response.front().bond_radius_m < R);
+    CHECK(k.result.bond_radius_response.back().bond_radius_m > R);
+    CHECK_THAT(k.result.log.back(), Catch::Contains("pooled over the"));
+  }
+  {
+    // 8 mm: beyond R_B = 2.4 mm the 200 N curve is still rising at the end of the shear, so its
+    // "peak" bends away from a + b R_B^2 inside the pooled window; the smooth fit's bias there is
+    // 2.6e-4 of R_B, far below the probe-to-probe noise of a DEM (next case), and bounded here.
+    const Measured m = measured_from(sim, truth_with(R), loads, false);
+    Calibration k = begin_calibration(m, defaults, options(), sim);
+    step5_bond_radius(k);
+    CHECK(k.result.bond_radius_brent_m == Approx(R).epsilon(1e-4));
+    CHECK(k.current.bond.radius == Approx(R).epsilon(1e-3));
+  }
+}
+
+TEST_CASE("step 5 by least squares on noisy probes: the pooled smooth fit, not Brent's minimum of the noise",
+          "[validation]") {
+  // Each probe a different realisation: its peaks carry a deterministic probe noise of +-2 % (a
+  // hash of the radius), as the DEM's do. Brent's minimum of the noisy sum lands where the noise is
+  // favourable; the quadratic pooled over the probes near it averages the noise out. In each of eight
+  // noise phases the pooled fit is within 1 % of the truth; Brent's minimum is not in four of them
+  // (kills keeping Brent's minimum, and a pooled fit of too few probes).
+  const double R = 2.3e-3;
+  double brent_worst = 0.0;
+  for (unsigned phase = 0; phase < 8; ++phase) {
+    INFO("phase " << phase);
+    auto sim = balanced();
+    sim.probe_noise = [phase](const ShearBoxConfig& c) {
+      const double u = std::sin(1e6 * c.bond.radius + 12.9898 * phase) * 43758.5453;
+      return 0.02 * (2.0 * (u - std::floor(u)) - 1.0);  // uniform in +-2 %
+    };
+    ShearBoxConfig truth = truth_with(R), base = defaults;
+    truth.shear_distance = base.shear_distance = 12e-3;
+    const auto noiseless = sim.probe_noise;
+    sim.probe_noise = [](const ShearBoxConfig&) { return 0.0; };
+    const Measured m = measured_from(sim, truth, loads, false);
+    sim.probe_noise = noiseless;
+    Options o = options();
+    o.tolerance = 1e-3;
+    Calibration k = begin_calibration(m, base, o, sim);
+    step5_bond_radius(k);
+    const double pooled = std::abs(k.current.bond.radius / R - 1.0), brent = std::abs(k.result.bond_radius_brent_m / R - 1.0);
+    INFO("pooled " << pooled << ", Brent " << brent);
+    CHECK(pooled <= 0.01);  // measured: 0.05-0.6 %
+    brent_worst = std::max(brent_worst, brent);
+  }
+  CHECK(brent_worst > 0.01);  // the noise is one that defeats Brent's minimum (measured: 2.3 % at worst)
 }
 
 TEST_CASE("steps 1 and 5 jointly: G from the gradient and R_B from the peaks", "[validation]") {
@@ -272,4 +326,49 @@ TEST_CASE("a bonded calibration lists the paper's steps it ran, in order", "[val
   Options o = options();
   o.fit_friction = true;
   CHECK(calibrate(peaks, base, o, sim).steps_run == std::vector<int>{2, 3, 4, 5, 6, 4, 5});
+}
+
+TEST_CASE("step 6 runs by default when the calibrated friction angle misses the measured one by more than 1 degree",
+          "[validation]") {
+  // Peaks only, a truth with mu = 0.83 against the base's 0.6: no bond radius gives the truth's slope
+  // (the bond term adds the same force at every load), so steps 2-5 alone leave the envelope at the
+  // base's friction angle, 16.7 against 22.5 deg. Kills step 6 left optional, run when the angles
+  // agree, run for one_load, and a failed step 6 that loses the calibration before it.
+  auto sim = balanced();
+  const Measured m = measured_from(sim, truth_with(1.9e-3, 2.88e6, 0.83), loads, false);
+  const Result r = calibrate(m, defaults, options(), sim);
+  CHECK(r.steps_run == std::vector<int>{2, 3, 4, 5, 6, 4, 5});
+  CHECK(r.friction_fitted);
+  CHECK(r.calibrated.friction_particle == Approx(0.83).epsilon(1e-4));
+  CHECK(r.calibrated.bond.radius == Approx(1.9e-3).epsilon(1e-3));
+  const auto said = [&](const std::string& what) {
+    return std::any_of(r.log.begin(), r.log.end(), [&](const std::string& l) { return l.find(what) != std::string::npos; });
+  };
+  CHECK(said("step 6 run: the calibrated envelope's friction angle 16.7"));
+
+  Options never = options();
+  never.fit_friction_when_missed = false;
+  CHECK(calibrate(m, defaults, never, sim).steps_run == std::vector<int>{2, 3, 4, 5});
+  Options wide = options();
+  wide.friction_angle_tolerance_deg = 7.0;  // 5.8 deg apart: within
+  const Result within = calibrate(m, defaults, wide, sim);
+  CHECK(within.steps_run == std::vector<int>{2, 3, 4, 5});
+  CHECK_THAT(within.log.back(), Catch::Contains("step 6 not run") && Catch::Contains("is within 7 deg"));
+  Options one = options();
+  one.fit = "one_load";
+  CHECK(calibrate(m, defaults, one, sim).steps_run == std::vector<int>{2, 3, 4, 5});
+
+  // A truth steeper than mu = 1.5 allows: step 6 finds no root, the calibration of steps 2-5 is kept.
+  ShearBoxConfig long_shear = defaults, steep_truth = truth_with(1.2e-3, 2.88e6, 1.8);
+  long_shear.shear_distance = steep_truth.shear_distance = 0.03;  // every curve peaks
+  const Measured steep = measured_from(sim, steep_truth, loads, false);
+  const Result kept = calibrate(steep, long_shear, options(), sim);
+  Options none = options();
+  none.fit_friction_when_missed = false;
+  const Result without = calibrate(steep, long_shear, none, sim);
+  CHECK(kept.steps_run == std::vector<int>{2, 3, 4, 5});
+  CHECK(kept.calibrated.friction_particle == defaults.friction_particle);
+  CHECK(kept.calibrated.bond.radius == without.calibrated.bond.radius);
+  CHECK_THAT(kept.log.back(), Catch::Contains("step 6 stopped, the calibration before it is kept") &&
+                                  Catch::Contains("no root in the bracket"));
 }

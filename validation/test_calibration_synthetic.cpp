@@ -55,6 +55,7 @@ TEST_CASE("synthetic truth: the calibration recovers a drawn bond radius and she
   o.area_m2 = io::shear_area(cfg);
   o.peak_window = cfg.peak_window;
   o.bond_strength = "configured";
+  o.fit_friction_when_missed = false;  // the truth's friction is the base's: this test is of G and R_B
   // Step 1's bracket for this rig: below 1 MPa the 1.5 mm spheres at 150 N overlap so much that the
   // disk passes through them (the escape guard stops the test); the truth range lies well inside.
   o.shear_modulus_min = 1e6;

@@ -53,7 +53,11 @@ Runner add_calibrate(CLI::App& app) {
   sub->add_option("--bond-strength", o->bond_strength,
                   "Step 2: cohesion (the paper: tau_c = measured cohesion, sigma_c = 2 tau_c; default) or configured");
   sub->add_flag("--fit-friction", o->fit_friction, "Step 6: also fit the ball-ball friction to the envelope's slope");
-  sub->add_flag("!--no-leave-one-out", o->leave_one_out, "Skip the leave-one-load-out predictions");
+  sub->add_flag("!--no-fit-friction", o->fit_friction_when_missed,
+                "Never run step 6 (by default it runs when the calibrated friction angle misses the measured one)");
+  sub->add_option("--friction-tolerance", o->friction_tolerance_deg,
+                  "Step 6 runs when the calibrated friction angle misses the measured one by more than this [deg] (default 1)")
+      ->check(CLI::Range(0.0, 45.0));  sub->add_flag("!--no-leave-one-out", o->leave_one_out, "Skip the leave-one-load-out predictions");
   sub->add_flag("--overwrite", o->overwrite,
                 "Replace a non-empty --out folder of another calibration (the old one stays until this one has finished)");
   sub->add_flag("--force", o->force, "Run even when the memory or run-time estimate is beyond the guard's limit");

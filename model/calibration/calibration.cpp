@@ -169,11 +169,37 @@ Result calibrate(const Measured& m, const ShearBoxConfig& base, const Options& o
   if (!curves) k.result.shear_modulus_Pa = estimate_over_packings({k.current.soil.shear_modulus()});
   if (curves) steps1_and_5_jointly(k);
   else step5_bond_radius(k);
-  if (o.fit_friction) {  // step 6, then the bond stiffness and radius again at the new friction
+  auto steps_6_4_5 = [&] {  // step 6, then the bond stiffness and radius again at the new friction
     step6_friction(k, measured_envelope);
     step4_bond_stiffness(k);
     if (curves) steps1_and_5_jointly(k);
     else step5_bond_radius(k);
+  };
+  if (o.fit_friction) {
+    steps_6_4_5();
+  } else if (o.fit_friction_when_missed && o.fit == "least_squares") {
+    std::vector<double> mean_peak(m.normal_loads_N.size(), 0.0);
+    const auto pk = k.peaks(k.current, m.normal_loads_N);
+    for (const auto& per : pk)
+      for (std::size_t l = 0; l < mean_peak.size(); ++l) mean_peak[l] += per[l] / double(pk.size());
+    const double phi = analysis::fit_mohr_coulomb(m.normal_loads_N, mean_peak, o.area_m2).friction_angle_deg;
+    const double miss = phi - measured_envelope.friction_angle_deg;
+    const std::string what = "the calibrated envelope's friction angle " + short_number(phi, 4) + " deg against the measured " +
+                             short_number(measured_envelope.friction_angle_deg, 4) + " deg (" + short_number(miss, 3) + ")";
+    if (std::abs(miss) <= o.friction_angle_tolerance_deg) {
+      k.result.log.push_back("step 6 not run: " + what + " is within " + short_number(o.friction_angle_tolerance_deg) + " deg");
+    } else {
+      k.result.log.push_back("step 6 run: " + what + " misses by more than " + short_number(o.friction_angle_tolerance_deg) + " deg");
+      const ShearBoxConfig before = k.current;
+      const Result kept = k.result;
+      try {
+        steps_6_4_5();
+      } catch (const CalibrationError& e) {
+        k.current = before;
+        k.result = kept;
+        k.result.log.push_back(std::string("step 6 stopped, the calibration before it is kept: ") + e.what());
+      }
+    }
   }
   finish_calibration(k);
   return k.result;

@@ -10,8 +10,11 @@
 //      see bond_stretch_allowance);
 //   5. bond radius by a bracketing root finder (GSL Brent) so that the simulated peak matches the
 //      measured peak at one load, or by a bracketing minimiser (GSL Brent) of the squared peak
-//      errors over all loads;
-//   6. (beyond the paper, optional) the ball-ball friction coefficient from the envelope's slope.
+//      errors over all loads whose probes are then pooled in a smooth fit (steps.cpp);
+//   6. (beyond the paper) the ball-ball friction coefficient from the envelope's slope, then steps 4
+//      and 5 again: when asked, or by default when the calibrated envelope's friction angle misses the
+//      measured one by more than 1 degree (step 5 least squares; if step 6 finds no root, the
+//      calibration before it is kept and the log says why).
 // A cohesionless soil (bonds.enabled = false) has no bond parameters: steps 2-5 do not apply, step 1
 // runs alone (a root in ln G, curves only) and step 6 always runs (without bonds the friction is what
 // sets the peaks), then step 1 again at the fitted friction.
@@ -76,8 +79,11 @@ struct Options {
   // Step 2: "cohesion" (the paper: tau_c = the measured cohesion, sigma_c = 2 tau_c) or "configured"
   // (the base's strengths are kept, e.g. measured on bonded specimens, or a synthetic truth's).
   std::string bond_strength = "cohesion";
-  bool fit_friction = false;             // step 6
-  double tolerance = 0.01;               // relative tolerance of the root finders (and of the joint steps 1 + 5)
+  bool fit_friction = false;             // step 6 always
+  // Step 6 when the calibrated envelope's friction angle misses the measured one by more than the
+  // tolerance (least squares only: one_load matches one peak, not a slope).
+  bool fit_friction_when_missed = true;
+  double friction_angle_tolerance_deg = 1.0;  double tolerance = 0.01;               // relative tolerance of the root finders (and of the joint steps 1 + 5)
   int max_iterations = 30;               // of each root finder
   int joint_iterations = 4;              // Gauss-Newton iterations of the joint steps 1 + 5 (last two pooled)
 };
@@ -97,6 +103,7 @@ struct Result {
   std::vector<double> simulated_peak_N;  // of the calibrated model, mean over the packings
   std::vector<std::vector<double>> simulated_peak_per_packing_N;
   std::vector<ResponsePoint> bond_radius_response;  // step 5's probes by radius (peaks only, least squares)
+  double bond_radius_brent_m = 0.0;  // step 5 (peaks only, least squares): Brent's minimum, before the pooled fit
   std::vector<std::string> log;          // what each step did, in order
   std::vector<int> steps_run;            // the steps that ran, in order (a step run twice listed twice)
   ShearBoxConfig calibrated;

@@ -7,6 +7,8 @@
 #include <string>
 #include <utility>
 
+#include <Eigen/Dense>
+
 #include "core/text.hpp"
 #include "numerics/solvers.hpp"
 
@@ -48,6 +50,60 @@ Search search_root(Calibration& k, const std::string& what, double lo, double hi
   Search out{std::exp(root), {}};
   for (double v : at) out.per_packing.push_back(std::exp(root - v / slope));
   k.result.log.push_back(what + ": " + short_number(out.joint) + " after " + std::to_string(seen.size() + 1) + " probes");
+  return out;
+}
+// Step 5's probes pooled in a smooth model. Each probe is another realisation of the shear, so the sum of
+// squared peak errors is noisy between nearby radii and Brent's minimum of it is only as good as that
+// noise. Around Brent's minimum x0 = ln R_B, each load's peak is fitted by a quadratic in
+// u = (R_B / R_0)^2 - 1, R_0 = e^x0 (a bond's strength scales with its area pi R_B^2, Potyondy & Cundall
+// 2004, so a peak linear in u is the leading term), by least squares with tricube weights
+// (1 - |t/h|^3)^3, t = x - x0, over the probes within h of x0, at least the four nearest (locally weighted
+// regression, Cleveland 1979); the smooth sum of squared relative errors is minimised over the pooled
+// probes' range.
+struct Pooled {
+  double lx = 0.0;      // the smooth minimum, ln R_B
+  bool inside = false;  // false: at an end of the pooled probes' range (the smooth model cannot tell)
+  int probes = 0;
+};
+Pooled pooled_minimum(const std::vector<double>& lx, const std::vector<std::vector<double>>& peak,  // [probe][load]
+                      const std::vector<double>& measured, double x0, double h) {
+  std::vector<std::size_t> order(lx.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return std::abs(lx[a] - x0) < std::abs(lx[b] - x0); });
+  std::size_t n = 0;
+  while (n < order.size() && (n < 4 || std::abs(lx[order[n]] - x0) <= h)) ++n;
+  Pooled out;
+  out.probes = static_cast<int>(n);
+  if (n < 4) return out;
+  const double reach = std::max(h, 1.0001 * std::abs(lx[order[n - 1]] - x0));
+  Eigen::MatrixXd A(n, 3);
+  Eigen::MatrixXd B(n, measured.size());
+  double tmin = 0.0, tmax = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = order[i];
+    const double t = lx[j] - x0, u = std::abs(t) / reach;
+    const double w = std::sqrt(std::pow(1.0 - u * u * u, 3));  // rows scaled by sqrt(weight)
+    const double v = std::expm1(2.0 * t);  // u
+    A.row(i) << w, w * v, w * v * v;
+    for (std::size_t l = 0; l < measured.size(); ++l) B(i, l) = w * peak[j][l] / measured[l];
+    tmin = std::min(tmin, t);
+    tmax = std::max(tmax, t);
+  }
+  const Eigen::MatrixXd coef = A.colPivHouseholderQr().solve(B);  // [a, b, c] per load (peak over measured)
+  auto sse = [&](double t) {
+    const double v = std::expm1(2.0 * t);
+    double s = 0.0;
+    for (Eigen::Index l = 0; l < coef.cols(); ++l) s += std::pow(coef(0, l) + v * (coef(1, l) + v * coef(2, l)) - 1.0, 2);
+    return s;
+  };
+  const int steps = 4000;
+  int best = 0;
+  double fbest = sse(tmin);
+  for (int i = 1; i <= steps; ++i)
+    if (const double f = sse(tmin + (tmax - tmin) * i / steps); f < fbest) fbest = f, best = i;
+  out.inside = best > 0 && best < steps;
+  const double dt = (tmax - tmin) / steps, tb = tmin + dt * best;
+  out.lx = x0 + (out.inside ? numerics::brent_min(sse, tb - dt, tb, tb + dt, fbest, 1e-10, 100) : tb);
   return out;
 }
 }  // namespace
@@ -426,23 +482,31 @@ void step5_bond_radius(Calibration& k) {
     throw CalibrationError("step 5: the squared peak error is smallest at the end of the bond-radius bracket (R_B = " +
                            short_number(std::exp(br.m)) + " m of " + short_number(rmin) + " ... " + short_number(rmax) +
                            " m); widen the bracket or check the data");
-  const double lx = numerics::brent_min(F, br.a, br.m, br.b, br.fm, o.tolerance, o.max_iterations);
-  // Per packing: one Gauss-Newton step from the joint minimum with the joint sensitivities.
-  const auto at = residuals(lx);
-  const double h = lx + 0.1 <= b ? 0.1 : -0.1;  // the sensitivity probe stays inside the bracket
-  const auto up = residuals(lx + h);
+  const double brent = numerics::brent_min(F, br.a, br.m, br.b, br.fm, o.tolerance, o.max_iterations);
+  // Probes on both sides of the minimum for the pooled fit: 0.1 in ln R_B each way, inside the bracket.
+  for (const double d : {0.1, -0.1})
+    if (brent + d >= a && brent + d <= b) residuals(brent + d);
+  std::vector<double> xs;
+  std::vector<std::vector<double>> mean_peak;  // [probe][load], the packings' mean
+  for (const auto& [x, pk] : seen) {
+    xs.push_back(x);
+    std::vector<double> mp(nl, 0.0);
+    for (std::size_t p = 0; p < np; ++p)
+      for (std::size_t l = 0; l < nl; ++l) mp[l] += pk[p][l] / double(np);
+    mean_peak.push_back(mp);
+  }
+  const double window = 0.3;  // h of the pooled fit, in ln R_B
+  const Pooled pooled = pooled_minimum(xs, mean_peak, m.peak_shear_force_N, brent, window);
+  const double lx = pooled.inside ? pooled.lx : brent;
+  // Per packing: the same pooled fit of that packing's own peaks.
   std::vector<double> per;
   for (std::size_t p = 0; p < np; ++p) {
-    double num_ = 0.0, den = 0.0;
-    for (std::size_t l = 0; l < nl; ++l) {
-      double J = 0.0;
-      for (std::size_t q = 0; q < np; ++q) J += (up[q][l] - at[q][l]) / (h * double(np) * m.peak_shear_force_N[l]);
-      const double res = at[p][l] / m.peak_shear_force_N[l] - 1.0;
-      num_ += J * res;
-      den += J * J;
-    }
-    per.push_back(std::exp(lx - (den > 0.0 ? num_ / den : 0.0)));
+    std::vector<std::vector<double>> own;
+    for (const auto& [x, pk] : seen) own.push_back(pk[p]);
+    const Pooled q = pooled_minimum(xs, own, m.peak_shear_force_N, lx, window);
+    per.push_back(std::exp(q.inside ? q.lx : lx));
   }
+  r.bond_radius_brent_m = std::exp(brent);
   cur.bond.radius = std::exp(lx);
   cur.bond.radius_is_factor = false;
   r.bond_radius_response.clear();
@@ -452,7 +516,12 @@ void step5_bond_radius(Calibration& k) {
   r.bond_radius_m = estimate_over_packings(per);
   r.bond_radius_m.value = cur.bond.radius;
   r.log.push_back("step 5: bond radius [m] by least squares over all loads: " + short_number(cur.bond.radius) + " after " +
-                  std::to_string(seen.size()) + " probes (sum of squared relative errors " + short_number(sse_of(at)) + ")");
+                  std::to_string(seen.size()) + " probes: Brent's minimum of the probes' sum of squared relative errors " +
+                  short_number(std::exp(brent)) + " (sum " + short_number(F(brent)) + "), " +
+                  (pooled.inside ? "the minimum of a smooth fit pooled over the " + std::to_string(pooled.probes) + " probes within " +
+                                       short_number(window) + " of it in ln R_B"
+                                 : "kept: the smooth fit pooled over " + std::to_string(pooled.probes) +
+                                       " probes has its minimum at an end of their range"));
   r.steps_run.push_back(5);
 }
 

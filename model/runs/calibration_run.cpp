@@ -36,6 +36,8 @@ void command_fields(CalibrateOptions& o, Visit&& visit) {
   visit("fit_load", o.fit_load);
   visit("packings", o.packings);
   visit("fit_friction", o.fit_friction);
+  visit("fit_friction_when_missed", o.fit_friction_when_missed);
+  visit("friction_tolerance_deg", o.friction_tolerance_deg);
   visit("leave_one_out", o.leave_one_out);
   visit("bond_strength", o.bond_strength);
 }
@@ -57,6 +59,8 @@ void read_command(const fs::path& dir, CalibrateOptions& o) {
   json j = json::parse(in, nullptr, false);
   if (j.is_discarded() || !j.is_object()) throw io::ConfigError(file.string() + " is not a JSON object");
   if (j.contains("measured") && j["measured"].is_string()) j["measured"] = json::array({j["measured"]});
+  // Written before step 6 ran by default: such a calibration continues as it began, without it.
+  if (!j.contains("fit_friction_when_missed")) o.fit_friction_when_missed = false;
   command_fields(o, [&](const char* key, auto& field) {
     if (!j.contains(key)) return;
     try {
@@ -111,6 +115,7 @@ json summary_json(const CalibrationRun& run) {
            {{"shear_modulus_Pa", estimate_json(r.shear_modulus_Pa)},
             {"shear_modulus_fitted", r.shear_modulus_fitted},
             {"bond_radius_m", estimate_json(r.bond_radius_m)},
+            {"bond_radius_brent_m", r.bond_radius_brent_m > 0.0 ? json(r.bond_radius_brent_m) : json(nullptr)},
             {"bond_shear_strength_Pa", r.bond_shear_strength_Pa},
             {"bond_normal_strength_Pa", r.bond_normal_strength_Pa},
             {"bond_stiffness_Pa_m", r.bond_stiffness_Pa_m},
@@ -181,6 +186,8 @@ CalibrationRun run_calibration(CalibrateOptions o, const std::atomic<bool>* stop
   opt.area_m2 = io::shear_area(cfg);
   opt.peak_window = cfg.peak_window;
   opt.fit_friction = o.fit_friction;
+  opt.fit_friction_when_missed = o.fit_friction_when_missed;
+  opt.friction_angle_tolerance_deg = o.friction_tolerance_deg;
   opt.bond_strength = o.bond_strength;
   runner::TestRunner sim(cfg.threads, stop);
   sim.set_progress([](std::size_t done, std::size_t batch, double t, std::size_t before) {
@@ -204,7 +211,7 @@ CalibrationRun run_calibration(CalibrateOptions o, const std::atomic<bool>* stop
         // (no new probes); otherwise, or when that minimum is at the end of the probed radii, the
         // whole calibration is rerun without the load. Either way the held-out load is then simulated.
         ShearBoxConfig cl = r.calibrated;
-        const double rb = r.bond_radius_response.empty() || o.fit_friction  // step 6 saw every load
+        const double rb = r.bond_radius_response.empty() || r.friction_fitted  // step 6 saw every load
                               ? 0.0
                               : calibration::refit_bond_radius(r.bond_radius_response, m.peak_shear_force_N, l);
         if (rb > 0.0) {

@@ -25,6 +25,8 @@ struct CalibrateOptions {
   double fit_load = 0.0;                                      // * --fit-load
   int packings = 2;                                           // * --packings
   bool fit_friction = false, leave_one_out = true;            // * --fit-friction, --no-leave-one-out
+  bool fit_friction_when_missed = true;                       // * --no-fit-friction clears it
+  double friction_tolerance_deg = 1.0;                        // * --friction-tolerance
   std::string out, resume;                                    // --out, --resume
   bool overwrite = false, force = false;                      // --overwrite, --force
 };
