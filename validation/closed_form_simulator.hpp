@@ -6,6 +6,7 @@
 // scatter of the whole curve, g_s one of the initial gradient alone (k x (1 + g_s); 0 unless set). The
 // dilation rises as dilatancy x x, the same for every packing; probe_noise multiplies a probe's peaks
 // (a realisation's own noise, as the DEM's). Its sample is two bonded spheres whose contact radii overlap by du_s (the stretch allowance).
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <vector>
@@ -26,14 +27,24 @@ class ClosedFormSimulator : public calibration::Simulator {
   // A probe's own realisation: its peaks times 1 + probe_noise(configuration) (0 unless set).
   std::function<double(const ShearBoxConfig&)> probe_noise = [](const ShearBoxConfig&) { return 0.0; };
 
+  // A DEM-like envelope of a cohesionless bed (unset: the plain form): the slope stops rising at
+  // mu = slope_saturation_mu while the intercept keeps rising by c0_per_mu x mu (interlocking).
+  double slope_saturation_mu = 0.0, c0_per_mu = 0.0;  // [-], [N]
+  // Coupling as in the DEM (unset: none): peaks x (G / 3 MPa)^peak_G_exponent, gradient x (mu /
+  // 0.5)^gradient_mu_exponent.
+  double peak_G_exponent = 0.0, gradient_mu_exponent = 0.0;
+
   // The closed form of the peak and of the initial gradient.
   double peak(const ShearBoxConfig& c, double L) const {
     const double R = c.bond.radius_is_factor ? c.bond.radius * c.radius_min : c.bond.radius;
     const double bonds = c.bonds_enabled ? b_bond * R * R : 0.0;  // a cohesionless soil: no bond term
-    return (c0 + tan_phi_per_mu * c.friction_particle * L + bonds) * (1.0 + scatter(c.seed)) * (1.0 + probe_noise(c));
+    const double mu = c.friction_particle, mu_slope = slope_saturation_mu > 0.0 ? std::min(mu, slope_saturation_mu) : mu;
+    return (c0 + c0_per_mu * mu + tan_phi_per_mu * mu_slope * L + bonds) * std::pow(c.soil.shear_modulus() / 3e6, peak_G_exponent) *
+           (1.0 + scatter(c.seed)) * (1.0 + probe_noise(c));
   }
   double gradient(const ShearBoxConfig& c, double L) const {
-    return k_gradient * c.soil.shear_modulus() * (1.0 + scatter(c.seed)) * (1.0 + stiffness_scatter(c.seed)) * (1.0 + 0.002 * L);
+    return k_gradient * c.soil.shear_modulus() * std::pow(c.friction_particle / 0.5, gradient_mu_exponent) * (1.0 + scatter(c.seed)) *
+           (1.0 + stiffness_scatter(c.seed)) * (1.0 + 0.002 * L);
   }
 
   Sample sample(const ShearBoxConfig& c) override {

@@ -287,8 +287,8 @@ TEST_CASE("step 1 alone: the shear modulus whose initial gradient matches the me
 
 TEST_CASE("a cohesionless soil (bonds off): steps 1 and 6 recover G and mu, steps 2-5 do not run and say why",
           "[validation]") {
-  // Peaks (c0 + 0.5 mu L)(1 + e_s) without a bond term: only the friction can match the envelope's
-  // slope and only G the gradient. Kills running the bond steps on a bondless model (step 2 would set
+  // Peaks (c0 + 0.5 mu L)(1 + e_s) without a bond term: only the friction can match the peaks and only
+  // G the gradient. Kills running the bond steps on a bondless model (step 2 would set
   // tau_c from the measured cohesion, step 5 would find no root), and skipping step 6 by default.
   auto sim = balanced();
   ShearBoxConfig truth = truth_with(1.2e-3, 3.6e6, 0.42);
@@ -314,6 +314,47 @@ TEST_CASE("a cohesionless soil (bonds off): steps 1 and 6 recover G and mu, step
     CHECK_THAT(r.log.front(), Catch::Contains("steps 2-5 not run: bonds.enabled = false"));
     for (std::size_t l = 0; l < loads.size(); ++l) CHECK(r.simulated_peak_N[l] == Approx(m.peak_shear_force_N[l]).epsilon(1e-3));
   }
+}
+
+TEST_CASE("a cohesionless soil whose envelope slope stops rising with mu: step 6 matches the peaks' level",
+          "[validation]") {
+  // The DEM's cohesionless beds: the envelope's slope flattens above a friction while its intercept (the
+  // interlocking) still rises (docs/calibration.md). Here the slope is flat above mu = 0.4 and the truth
+  // is 0.6: a step 6 that matches the slope has no unique root there and lands anywhere in [0.4, 1.5];
+  // matching the peaks' level recovers 0.6. The packings scatter by +-3 % (the simulator's default).
+  auto sim = balanced();
+  sim.slope_saturation_mu = 0.4;
+  sim.c0_per_mu = 40.0;
+  ShearBoxConfig truth = truth_with(1.2e-3, 3.6e6, 0.6);
+  truth.bonds_enabled = false;
+  ShearBoxConfig base;
+  base.shear_distance = 8e-3;
+  base.bonds_enabled = false;
+  const Measured m = measured_from(sim, truth, loads, true);
+  const Result r = calibrate(m, base, options(), sim);
+  CHECK(r.calibrated.friction_particle == Approx(0.6).epsilon(1e-4));
+  CHECK(r.calibrated.soil.shear_modulus() == Approx(3.6e6).epsilon(1e-3));
+  CHECK(r.steps_run == std::vector<int>{1, 6, 1});  // G does not move the closed form's peaks: one round
+  for (std::size_t l = 0; l < loads.size(); ++l) CHECK(r.simulated_peak_N[l] == Approx(m.peak_shear_force_N[l]).epsilon(1e-3));
+}
+
+TEST_CASE("a cohesionless soil whose gradient moves with mu and peaks with G: steps 6 and 1 alternate until G settles",
+          "[validation]") {
+  // Peaks x (G / 3 MPa)^0.5 and gradient x (mu / 0.5)^0.5: step 1 at the base's mu = 0.6 puts G about
+  // 16 % low, step 6 at that G puts mu about 11 % high, and one more step 1 leaves G 5 % low. Kills
+  // stopping after [1, 6, 1] (mu 11 % off) and running more rounds than three.
+  auto sim = balanced();
+  sim.peak_G_exponent = 0.5;
+  sim.gradient_mu_exponent = 0.5;
+  ShearBoxConfig truth = truth_with(1.2e-3, 3.6e6, 0.42);
+  truth.bonds_enabled = false;
+  ShearBoxConfig base;
+  base.shear_distance = 8e-3;
+  base.bonds_enabled = false;
+  const Result r = calibrate(measured_from(sim, truth, loads, true), base, options(), sim);
+  CHECK(r.steps_run == std::vector<int>{1, 6, 1, 6, 1, 6, 1});
+  CHECK(r.calibrated.friction_particle == Approx(0.42).epsilon(0.02));
+  CHECK(r.calibrated.soil.shear_modulus() == Approx(3.6e6).epsilon(0.01));
 }
 
 TEST_CASE("a bonded calibration lists the paper's steps it ran, in order", "[validation]") {

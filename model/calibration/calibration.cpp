@@ -155,8 +155,15 @@ Result calibrate(const Measured& m, const ShearBoxConfig& base, const Options& o
                              short_number(k.current.soil.shear_modulus()) + " Pa");
     if (!curves) k.result.shear_modulus_Pa = estimate_over_packings({k.current.soil.shear_modulus()});
     k.result.log.push_back("step 6 run: without bonds the ball-ball friction is what sets the peaks");
-    step6_friction(k, envelope);
-    if (curves) step1_shear_modulus(k);  // again at the fitted friction
+    step6_friction_from_peaks(k);
+    // The peaks also move with G: step 1 again at the fitted friction, and steps 6 and 1 again while
+    // step 1 moves G by more than 2 %, at most three rounds in all.
+    for (int round = 0; curves && round < 3; ++round) {
+      const double before = k.current.soil.shear_modulus();
+      step1_shear_modulus(k);
+      if (round == 2 || std::abs(k.current.soil.shear_modulus() / before - 1.0) <= 0.02) break;
+      step6_friction_from_peaks(k);
+    }
     finish_calibration(k);
     return k.result;
   }

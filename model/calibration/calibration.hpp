@@ -17,7 +17,8 @@
 //      calibration before it is kept and the log says why).
 // A cohesionless soil (bonds.enabled = false) has no bond parameters: steps 2-5 do not apply, step 1
 // runs alone (a root in ln G, curves only) and step 6 always runs (without bonds the friction is what
-// sets the peaks), then step 1 again at the fitted friction.
+// sets the peaks; matched to the peaks' level, not to the slope), then step 1 again at the fitted
+// friction, and steps 6 and 1 again while step 1 moves G by more than 2 % (three rounds at most).
 // With curves, steps 1 and 5 are solved together (Gauss-Newton in ln G, ln R_B): the gradient depends
 // on the bonds and the peaks on the stiffness, and solving them one after the other converges slowly
 // (measured on the synthetic truth: two alternations left R_B +25 ... +68 % off). Every probe runs the

@@ -545,6 +545,30 @@ void step6_friction(Calibration& k, const analysis::MohrCoulomb& measured) {
   k.result.steps_run.push_back(6);
 }
 
+void step6_friction_from_peaks(Calibration& k) {
+  const auto& loads = k.measured.normal_loads_N;
+  const auto& measured = k.measured.peak_shear_force_N;
+  auto apply = [&](double mu) {
+    ShearBoxConfig c = k.current;
+    c.friction_particle = mu;
+    return c;
+  };
+  auto mismatch = [&](const ShearBoxConfig& c) {
+    std::vector<double> v;
+    for (const auto& p : k.peaks(c, loads)) {
+      double s = 0.0;
+      for (std::size_t l = 0; l < loads.size(); ++l) s += (p[l] / measured[l] - 1.0) / double(loads.size());
+      v.push_back(s);
+    }
+    return v;
+  };
+  const Search s = search_root(k, "step 6: ball-ball friction from the level of the peaks (their mean relative error)", 0.1, 1.5,
+                               apply, mismatch);
+  k.current.friction_particle = s.joint;
+  k.result.friction_fitted = true;
+  k.result.steps_run.push_back(6);
+}
+
 void finish_calibration(Calibration& k) {
   Result& r = k.result;
   const auto& loads = k.measured.normal_loads_N;

@@ -47,6 +47,11 @@ void step1_shear_modulus(Calibration& k);
 void step5_bond_radius(Calibration& k);
 // Step 6: the ball-ball friction whose envelope slope matches the measured one.
 void step6_friction(Calibration& k, const analysis::MohrCoulomb& measured);
+// Step 6 of a cohesionless soil: the friction whose peaks match the measured ones in level, a Brent root
+// in ln mu of the packing-mean of the mean relative error (simulated / measured - 1) over the loads. Without bonds
+// the envelope's intercept is friction and interlocking too, and its slope flattens with mu while the
+// peaks still rise (docs/calibration.md, cohesionless soils), so the slope alone cannot carry mu.
+void step6_friction_from_peaks(Calibration& k);
 // The calibrated model's peaks at the measured loads, and the calibrated configuration.
 void finish_calibration(Calibration& k);
 
