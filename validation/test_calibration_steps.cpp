@@ -285,21 +285,38 @@ TEST_CASE("step 1 alone: the shear modulus whose initial gradient matches the me
   CHECK_THROWS_WITH(step1_shear_modulus(none), Catch::Contains("needs the measured curves"));
 }
 
+namespace {
+// The same configuration with its bonds switched off (a sand), and the base of the cohesionless cases.
+ShearBoxConfig cohesionless(ShearBoxConfig c) {
+  c.bonds_enabled = false;
+  return c;
+}
+ShearBoxConfig cohesionless_base() {
+  ShearBoxConfig base;
+  base.shear_distance = 8e-3;
+  return cohesionless(base);
+}
+// A cohesionless truth at G = 3.6 MPa and friction mu, measured on `sim` and calibrated from the base.
+struct CohesionlessRun {
+  Measured measured;
+  Result result;
+};
+CohesionlessRun calibrate_cohesionless(ClosedFormSimulator& sim, double mu, bool curves = true) {
+  const Measured m = measured_from(sim, cohesionless(truth_with(1.2e-3, 3.6e6, mu)), loads, curves);
+  return {m, calibrate(m, cohesionless_base(), options(), sim)};
+}
+}  // namespace
+
 TEST_CASE("a cohesionless soil (bonds off): steps 1 and 6 recover G and mu, steps 2-5 do not run and say why",
           "[validation]") {
   // Peaks (c0 + 0.5 mu L)(1 + e_s) without a bond term: only the friction can match the peaks and only
   // G the gradient. Kills running the bond steps on a bondless model (step 2 would set
   // tau_c from the measured cohesion, step 5 would find no root), and skipping step 6 by default.
   auto sim = balanced();
-  ShearBoxConfig truth = truth_with(1.2e-3, 3.6e6, 0.42);
-  truth.bonds_enabled = false;
-  ShearBoxConfig base;
-  base.shear_distance = 8e-3;
-  base.bonds_enabled = false;
+  const ShearBoxConfig base = cohesionless_base();
   for (const bool curves : {true, false}) {
     INFO((curves ? "curves" : "peaks only"));
-    const Measured m = measured_from(sim, truth, loads, curves);
-    const Result r = calibrate(m, base, options(), sim);
+    const auto [m, r] = calibrate_cohesionless(sim, 0.42, curves);
     CHECK(r.friction_fitted);
     CHECK(r.calibrated.friction_particle == Approx(0.42).epsilon(1e-4));
     CHECK_FALSE(r.calibrated.bonds_enabled);
@@ -325,13 +342,7 @@ TEST_CASE("a cohesionless soil whose envelope slope stops rising with mu: step 6
   auto sim = balanced();
   sim.slope_saturation_mu = 0.4;
   sim.c0_per_mu = 40.0;
-  ShearBoxConfig truth = truth_with(1.2e-3, 3.6e6, 0.6);
-  truth.bonds_enabled = false;
-  ShearBoxConfig base;
-  base.shear_distance = 8e-3;
-  base.bonds_enabled = false;
-  const Measured m = measured_from(sim, truth, loads, true);
-  const Result r = calibrate(m, base, options(), sim);
+  const auto [m, r] = calibrate_cohesionless(sim, 0.6);
   CHECK(r.calibrated.friction_particle == Approx(0.6).epsilon(1e-4));
   CHECK(r.calibrated.soil.shear_modulus() == Approx(3.6e6).epsilon(1e-3));
   CHECK(r.steps_run == std::vector<int>{1, 6, 1});  // G does not move the closed form's peaks: one round
@@ -346,12 +357,7 @@ TEST_CASE("a cohesionless soil whose gradient moves with mu and peaks with G: st
   auto sim = balanced();
   sim.peak_G_exponent = 0.5;
   sim.gradient_mu_exponent = 0.5;
-  ShearBoxConfig truth = truth_with(1.2e-3, 3.6e6, 0.42);
-  truth.bonds_enabled = false;
-  ShearBoxConfig base;
-  base.shear_distance = 8e-3;
-  base.bonds_enabled = false;
-  const Result r = calibrate(measured_from(sim, truth, loads, true), base, options(), sim);
+  const Result r = calibrate_cohesionless(sim, 0.42).result;
   CHECK(r.steps_run == std::vector<int>{1, 6, 1, 6, 1, 6, 1});
   CHECK(r.calibrated.friction_particle == Approx(0.42).epsilon(0.02));
   CHECK(r.calibrated.soil.shear_modulus() == Approx(3.6e6).epsilon(0.01));

@@ -525,35 +525,32 @@ void step5_bond_radius(Calibration& k) {
   r.steps_run.push_back(5);
 }
 
-void step6_friction(Calibration& k, const analysis::MohrCoulomb& measured) {
-  const auto& loads = k.measured.normal_loads_N;
+// Step 6's root in ln mu (0.1 ... 1.5) of a per-packing mismatch, whichever quantity it matches.
+void fit_friction(Calibration& k, const std::string& what, const std::function<std::vector<double>(const ShearBoxConfig&)>& mismatch) {
   auto apply = [&](double mu) {
     ShearBoxConfig c = k.current;
     c.friction_particle = mu;
     return c;
   };
-  auto mismatch = [&](const ShearBoxConfig& c) {
-    const auto pk = k.peaks(c, loads);
-    std::vector<double> v;
-    for (const auto& p : pk) v.push_back(analysis::fit_mohr_coulomb(loads, p, k.options.area_m2).slope / measured.slope - 1.0);
-    return v;
-  };
-  const Search s = search_root(k, "step 6: ball-ball friction from the envelope slope " + short_number(measured.slope), 0.1, 1.5,
-                               apply, mismatch);
+  const Search s = search_root(k, what, 0.1, 1.5, apply, mismatch);
   k.current.friction_particle = s.joint;
   k.result.friction_fitted = true;
   k.result.steps_run.push_back(6);
 }
 
+void step6_friction(Calibration& k, const analysis::MohrCoulomb& measured) {
+  const auto& loads = k.measured.normal_loads_N;
+  fit_friction(k, "step 6: ball-ball friction from the envelope slope " + short_number(measured.slope), [&](const ShearBoxConfig& c) {
+    std::vector<double> v;
+    for (const auto& p : k.peaks(c, loads)) v.push_back(analysis::fit_mohr_coulomb(loads, p, k.options.area_m2).slope / measured.slope - 1.0);
+    return v;
+  });
+}
+
 void step6_friction_from_peaks(Calibration& k) {
   const auto& loads = k.measured.normal_loads_N;
   const auto& measured = k.measured.peak_shear_force_N;
-  auto apply = [&](double mu) {
-    ShearBoxConfig c = k.current;
-    c.friction_particle = mu;
-    return c;
-  };
-  auto mismatch = [&](const ShearBoxConfig& c) {
+  fit_friction(k, "step 6: ball-ball friction from the level of the peaks (their mean relative error)", [&](const ShearBoxConfig& c) {
     std::vector<double> v;
     for (const auto& p : k.peaks(c, loads)) {
       double s = 0.0;
@@ -561,12 +558,7 @@ void step6_friction_from_peaks(Calibration& k) {
       v.push_back(s);
     }
     return v;
-  };
-  const Search s = search_root(k, "step 6: ball-ball friction from the level of the peaks (their mean relative error)", 0.1, 1.5,
-                               apply, mismatch);
-  k.current.friction_particle = s.joint;
-  k.result.friction_fitted = true;
-  k.result.steps_run.push_back(6);
+  });
 }
 
 void finish_calibration(Calibration& k) {
