@@ -28,6 +28,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Catch2 2 REQUIRED)
 find_package(ZLIB REQUIRED)  # CRC-32 of checkpoints and saved samples
+find_package(xsimd 8 REQUIRED)  # the SIMD bond kernels
 # Ensembles of shear tests over MPI (docs/cluster.md); without an MPI library everything works as before.
 option(SHEARBOX_MPI "Run shear tests over MPI when launched by mpirun (needs libopenmpi-dev)" ON)
 if(SHEARBOX_MPI AND NOT SHEARBOX_FUZZ)

@@ -15,10 +15,26 @@ add_library(dem_core
   walls/walls.cpp
   neighbours/neighbour_list.cpp
   bonds/bonds.cpp
+  bonds/bond_kernel.cpp
+  bonds/bond_kernel_sse2.cpp
+  bonds/bond_kernel_avx2.cpp
+  bonds/bond_kernel_avx512.cpp
   integrate/system.cpp
 )
 target_include_directories(dem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dem_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+# xsimd's headers only: Debian's xsimd target also asks to link "xtl", a library the kernels do not use.
+target_include_directories(dem_core PRIVATE ${xsimd_INCLUDE_DIRS})
+# One bond kernel per instruction set, each compiled for it alone and chosen at run time by what the
+# processor supports (bonds/bond_kernel.cpp). The whole build has -ffp-contract=off (no fused multiply-add),
+# so every kernel rounds as the scalar law does; the test kernels.no_shared_inline checks that the kernels
+# share no out-of-line code that the linker could take from a wider instruction set.
+if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  message(FATAL_ERROR "the SIMD bond kernels (model/bonds/bond_kernel_*.cpp) are written for x86-64, not ${CMAKE_SYSTEM_PROCESSOR}")
+endif()
+set_source_files_properties(bonds/bond_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+# GCC 12's own _mm512_sqrt_pd trips -W(maybe-)uninitialized: its operand _mm512_undefined_pd is meant so.
+set_source_files_properties(bonds/bond_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-Wno-uninitialized;-Wno-maybe-uninitialized")
 
 add_library(dem_rig
   experiments/impact.cpp

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 packages=(build-essential cmake catch2 libeigen3-dev libgsl-dev libbenchmark-dev
           libtomlplusplus-dev libcli11-dev nlohmann-json3-dev zlib1g-dev gnuplot-nox python3
           python3-numpy python3-vtk9 lammps liggghts pybind11-dev python3-pytest python3-dev
-          libopenmpi-dev openmpi-bin)
+          libopenmpi-dev openmpi-bin libxsimd-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -30,6 +30,7 @@ add_executable(verification_tests
   tests/test_porosity.cpp
   tests/test_composed_laws.cpp
   tests/test_fast_protocol.cpp
+  tests/test_bond_kernels.cpp
 )
 target_link_libraries(verification_tests PRIVATE dem_verification dem_io Catch2::Catch2 ZLIB::ZLIB)
 target_include_directories(verification_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -73,3 +74,10 @@ target_include_directories(example_law PRIVATE ${PROJECT_SOURCE_DIR}/model)
 set_target_properties(example_law PROPERTIES PREFIX "lib")
 add_test(NAME plugin.example_law COMMAND $<TARGET_FILE:shearbox> verify --plugin $<TARGET_FILE:example_law>)
 set_tests_properties(plugin.example_law PROPERTIES LABELS "verification;fast")
+
+# The SIMD bond kernels, each compiled for its own instruction set, share no out-of-line code
+# (scripts/check_kernel_symbols.py, model/CMakeLists.txt).
+add_test(NAME kernels.no_shared_inline
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_kernel_symbols.py $<TARGET_OBJECTS:dem_core>
+         COMMAND_EXPAND_LISTS)
+set_tests_properties(kernels.no_shared_inline PROPERTIES LABELS "verification;fast")

@@ -85,64 +85,30 @@ void add_bond(BondStore& bonds, const Particles& p, std::size_t a, std::size_t b
   bonds.incidence.build(bonds.pair, p.size());
 }
 
-void update_bonds(BondStore& b, const Particles& p, double dt, double time, BondOutput& out) {
+void update_bonds(BondStore& b, const Particles& p, double dt, double time, BondOutput& out, const BondKernel& kernel) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Pair) == 2 * sizeof(std::uint32_t));
   const std::size_t nb = b.size();
   out.f_i.assign(nb, Vec3::Zero());
   out.t_i.assign(nb, Vec3::Zero());
   out.t_j.assign(nb, Vec3::Zero());
   out.broke.assign(nb, 0);
   auto& broke = out.broke;
-
-#pragma omp parallel for schedule(static) if (parallel_worthwhile(nb))
-  for (std::size_t k = 0; k < nb; ++k) {
-    if (!b.intact[k]) continue;
-    const std::uint32_t i = b.pair[k].i, j = b.pair[k].j;
-    const Vec3 d = p.x[j] - p.x[i];
-    const double dist = d.norm();
-    const Vec3 n = d / dist;
-    // Common contact point: lever arms r_i = R_i - overlap/2, r_j = R_j - overlap/2, r_i + r_j = dist.
-    const double half_overlap = 0.5 * (p.radius[i] + p.radius[j] - dist);
-    const double ri = p.radius[i] - half_overlap, rj = p.radius[j] - half_overlap;
-
-    // Turn the stored shear force and moments with the pair: by the mean spin over dt, then back into
-    // the plane normal to the current axis (this keeps a rigidly rotating bond free of spurious load).
-    const Vec3 wmean = 0.5 * (p.w[i] + p.w[j]);
-    const double wm = wmean.norm();
-    Vec3 shear = b.shear[k], bending = b.bending[k];
-    if (wm > 0.0) {
-      const AxisRotation turn(wmean / wm, wm * dt);
-      shear = turn(shear);
-      bending = turn(bending);
+  auto flat = [](auto& v) { return reinterpret_cast<decltype(v.data()->data())>(v.data()); };
+  const BondArrays a{reinterpret_cast<const std::uint32_t*>(b.pair.data()), b.intact.data(),
+                     flat(p.x), flat(p.v), flat(p.w), p.radius.data(),
+                     b.radius.data(), b.area.data(), b.polar.data(), b.kn.data(), b.kt.data(), b.sigma_c.data(), b.tau_c.data(),
+                     b.tension.data(), flat(b.shear), b.twist.data(), flat(b.bending),
+                     flat(out.f_i), flat(out.t_i), flat(out.t_j), broke.data(), dt};
+  // Each thread takes one contiguous block of bonds; a bond's lanes never mix with another's, so the
+  // bits do not depend on how the bonds are split into blocks and batches.
+  if (parallel_worthwhile(nb)) {
+#pragma omp parallel
+    {
+      const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(omp_get_num_threads());
+      kernel.run(a, nb * t / T, nb * (t + 1) / T);
     }
-    shear = into_tangent_plane(shear, n);
-    bending = into_tangent_plane(bending, n);
-
-    const Vec3 vrel = (p.v[i] + p.w[i].cross(ri * n)) - (p.v[j] - p.w[j].cross(rj * n));
-    const double vn = vrel.dot(n);
-    const Vec3 vt = vrel - vn * n;
-    const Vec3 wrel = p.w[i] - p.w[j];
-    const double wn = wrel.dot(n);
-    const Vec3 wt = wrel - wn * n;
-
-    const double A = b.area[k], J = b.polar[k];
-    const double tension = b.tension[k] - b.kn[k] * A * vn * dt;
-    shear -= b.kt[k] * A * dt * vt;
-    const double twist = b.twist[k] - b.kt[k] * J * wn * dt;
-    bending -= b.kn[k] * 0.5 * J * dt * wt;
-
-    b.tension[k] = tension;
-    b.shear[k] = shear;
-    b.twist[k] = twist;
-    b.bending[k] = bending;
-
-    if (b.sigma(k) >= b.sigma_c[k] || b.tau(k) >= b.tau_c[k]) {
-      broke[k] = 1;
-      continue;
-    }
-    const Vec3 f = tension * n + shear;
-    out.f_i[k] = f;
-    out.t_i[k] = twist * n + bending + (ri * n).cross(shear);
-    out.t_j[k] = -twist * n - bending + (rj * n).cross(shear);
+  } else {
+    kernel.run(a, 0, nb);
   }
 
   // Breaks are logged in bond order, so the log is the same for any thread count.

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "bonds/bond_kernel.hpp"
 #include "core/vec.hpp"
 #include "neighbours/neighbour_list.hpp"
 #include "particles/particles.hpp"
@@ -76,7 +77,9 @@ struct BondOutput {
 };
 
 // Advances every intact bond by dt with the current positions, velocities and spins (velocities at the
-// half step under velocity Verlet), checks breakage, and writes the per-bond loads into out.
-void update_bonds(BondStore& bonds, const Particles& p, double dt, double time, BondOutput& out);
+// half step under velocity Verlet), checks breakage, and writes the per-bond loads into out. The
+// arithmetic runs on SIMD batches of bonds (bonds/bond_kernel.hpp); every kernel gives the same bits.
+void update_bonds(BondStore& bonds, const Particles& p, double dt, double time, BondOutput& out,
+                  const BondKernel& kernel = default_bond_kernel());
 
 }  // namespace dem
