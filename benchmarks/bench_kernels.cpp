@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <random>
+#include <string>
 
 #include "bonds/bonds.hpp"
 #include "contact/registry.hpp"
@@ -54,6 +55,22 @@ void BM_BondUpdate(benchmark::State& state) {
                                                          benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_BondUpdate);
+
+// The same with each SIMD bond kernel this processor runs (BM_BondKernel/sse2, /avx2, /avx512), side by side.
+void BM_BondKernel(benchmark::State& state, const dem::BondKernel* kernel) {
+  dem::Sample s = dem::workloads::shear_box_sample(true);
+  dem::BondOutput out;
+  for (auto _ : state) dem::update_bonds(s.system.bonds, s.system.particles, 1e-5, 0.0, out, *kernel);
+  state.counters["lanes"] = static_cast<double>(kernel->lanes);
+  state.counters["ns_per_bond"] = benchmark::Counter(static_cast<double>(s.system.bonds.size()),
+                                                     benchmark::Counter::kIsIterationInvariantRate |
+                                                         benchmark::Counter::kInvert);
+}
+const bool bond_kernels_registered = [] {
+  for (const dem::BondKernel& k : dem::bond_kernels())
+    benchmark::RegisterBenchmark((std::string("BM_BondKernel/") + k.name).c_str(), BM_BondKernel, &k);
+  return true;
+}();
 
 void BM_NeighbourRebuild(benchmark::State& state) {
   const dem::System s = dem::workloads::dense_packing(static_cast<std::size_t>(state.range(0)));
