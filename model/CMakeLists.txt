@@ -27,8 +27,8 @@ target_link_libraries(dem_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 target_include_directories(dem_core PRIVATE ${xsimd_INCLUDE_DIRS})
 # One bond kernel per instruction set, each compiled for it alone and chosen at run time by what the
 # processor supports (bonds/bond_kernel.cpp). The whole build has -ffp-contract=off (no fused multiply-add),
-# so every kernel rounds as the scalar law does; the test kernels.no_shared_inline checks that the kernels
-# share no out-of-line code that the linker could take from a wider instruction set.
+# so every kernel rounds as the scalar law does; the test kernels.isolated checks that no other code of the
+# binaries came out with instructions beyond the baseline (e.g. an inline function the linker took from a kernel).
 if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   message(FATAL_ERROR "the SIMD bond kernels (model/bonds/bond_kernel_*.cpp) are written for x86-64, not ${CMAKE_SYSTEM_PROCESSOR}")
 endif()

@@ -75,9 +75,9 @@ set_target_properties(example_law PROPERTIES PREFIX "lib")
 add_test(NAME plugin.example_law COMMAND $<TARGET_FILE:shearbox> verify --plugin $<TARGET_FILE:example_law>)
 set_tests_properties(plugin.example_law PROPERTIES LABELS "verification;fast")
 
-# The SIMD bond kernels, each compiled for its own instruction set, share no out-of-line code
-# (scripts/check_kernel_symbols.py, model/CMakeLists.txt).
-add_test(NAME kernels.no_shared_inline
-         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_kernel_symbols.py $<TARGET_OBJECTS:dem_core>
-         COMMAND_EXPAND_LISTS)
-set_tests_properties(kernels.no_shared_inline PROPERTIES LABELS "verification;fast")
+# The SIMD bond kernels, each compiled for its own instruction set, are the only code of the binaries
+# that uses instructions beyond x86-64's baseline (scripts/check_kernel_isolation.py, model/CMakeLists.txt).
+add_test(NAME kernels.isolated
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_kernel_isolation.py
+                 $<TARGET_FILE:shearbox> $<TARGET_FILE:verification_tests> $<TARGET_FILE:validation_tests>)
+set_tests_properties(kernels.isolated PROPERTIES LABELS "verification;fast")

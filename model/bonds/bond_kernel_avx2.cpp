@@ -2,5 +2,5 @@
 #include "bonds/bond_kernel_batch.hpp"
 
 namespace dem::bond_simd {
-extern const BondKernel avx2_kernel{"avx2", xsimd::batch<double, xsimd::avx2>::size, &run<xsimd::avx2>};
+extern constinit const BondKernel avx2_kernel{"avx2", xsimd::batch<double, xsimd::avx2>::size, &run<xsimd::avx2>};
 }  // namespace dem::bond_simd

@@ -2,5 +2,5 @@
 #include "bonds/bond_kernel_batch.hpp"
 
 namespace dem::bond_simd {
-extern const BondKernel avx512_kernel{"avx512", xsimd::batch<double, xsimd::avx512f>::size, &run<xsimd::avx512f>};
+extern constinit const BondKernel avx512_kernel{"avx512", xsimd::batch<double, xsimd::avx512f>::size, &run<xsimd::avx512f>};
 }  // namespace dem::bond_simd

@@ -151,7 +151,10 @@ void run(const BondArrays& a, std::size_t begin, std::size_t end) {
 
     const V3 f = L::add(L::scale(n, tension), shear);
     const V3 ti = L::add(L::add(L::scale(n, twist), bending), L::cross(rin, shear));
-    const V3 tj = L::add(L::sub(L::scale(n, -twist), bending), L::cross(rjn, shear));
+    // -twist by flipping the sign bit, as the scalar negation does (xsimd's AVX-512 minus is 0 - x, which
+    // turns -twist of a +0 twist into +0 instead of -0).
+    const B minus_twist = twist ^ B(-0.0);
+    const V3 tj = L::add(L::sub(L::scale(n, minus_twist), bending), L::cross(rjn, shear));
 
     // Rows of out: Fn, S (3), Mn, M_t (3), f_i (3), t_i (3), t_j (3), broke.
     auto store3 = [&](const V3& v, std::size_t row) {

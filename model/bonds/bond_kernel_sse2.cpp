@@ -2,5 +2,5 @@
 #include "bonds/bond_kernel_batch.hpp"
 
 namespace dem::bond_simd {
-extern const BondKernel sse2_kernel{"sse2", xsimd::batch<double, xsimd::sse2>::size, &run<xsimd::sse2>};
+extern constinit const BondKernel sse2_kernel{"sse2", xsimd::batch<double, xsimd::sse2>::size, &run<xsimd::sse2>};
 }  // namespace dem::bond_simd

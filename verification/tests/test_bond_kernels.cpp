@@ -73,7 +73,8 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
 
 // 1003 bonds (not a multiple of any batch width) in chains that share spheres, with loaded histories, a
 // few broken already, some about to break, some without spin (no turn), some with opposite spins (a zero
-// mean spin), some with no shear history and some whose history lies along the axis (projected to zero).
+// mean spin), some with no shear history, some whose history lies along the axis (projected to zero) and
+// whose spheres move along it only, and a chain of fresh bonds at rest (zero loads: signed zeros).
 struct Case {
   dem::Particles p;
   dem::BondStore bonds;
@@ -91,6 +92,8 @@ Case make_case() {
     const dem::Vec3 dir = axis_aligned ? dem::Vec3(1.0, 0.0, 0.0) : dem::Vec3(dem::Vec3(u(rng), u(rng), u(rng)).normalized());
     const std::size_t a = c.p.add(at, rad, 2600.0, 0, 1e-3 * dem::Vec3(u(rng), u(rng), u(rng)));
     c.p.w[a] = (k % 11 == 3 || axis_aligned) ? dem::Vec3(dem::Vec3::Zero()) : dem::Vec3(5.0 * dem::Vec3(u(rng), u(rng), u(rng)));
+    if (axis_aligned) c.p.v[a] = dem::Vec3(2e-3 * u(rng), 0.0, 0.0);  // motion along the axis only
+    if (k >= 500 && k < 540) c.p.v[a] = c.p.w[a] = dem::Vec3::Zero();  // a chain at rest
     at += dir * (rad + r(rng)) * (1.0 + 0.01 * u(rng));
   }
   for (std::size_t i = 0; i + 1 < c.p.size(); ++i) {
@@ -108,6 +111,10 @@ Case make_case() {
     if (k % 37 == 5) c.bonds.shear[k] = F * n;  // along the axis: into the tangent plane, it vanishes
     if (k % 17 == 4) c.bonds.tension[k] = 1.2 * c.bonds.area[k] * prm.normal_strength;  // breaks now
     if (k % 29 == 11) c.bonds.intact[k] = 0;
+    if (k >= 500 && k < 539) {  // freshly formed: no load yet, zero twist (its negation is -0)
+      c.bonds.tension[k] = c.bonds.twist[k] = 0.0;
+      c.bonds.shear[k] = c.bonds.bending[k] = dem::Vec3::Zero();
+    }
   }
   return c;
 }
@@ -120,10 +127,19 @@ TEST_CASE("every bond kernel gives the scalar law's bits", "[verification]") {
   Case ref = start;
   dem::BondOutput ref_out;
   std::vector<dem::BondOutput> ref_steps;
+  std::vector<dem::BondBreak> reference_breaks;
   for (int s = 0; s < 3; ++s) {
     scalar_law(ref.bonds, ref.p, dt, ref_out);
     for (std::size_t k = 0; k < ref.bonds.size(); ++k)  // what update_bonds does with a break
       if (ref_out.broke[k]) {
+        const dem::Vec3 d = ref.p.x[ref.bonds.pair[k].j] - ref.p.x[ref.bonds.pair[k].i];
+        const double dist = d.norm();
+        const std::uint32_t i = ref.bonds.pair[k].i, j = ref.bonds.pair[k].j;
+        const double ri = ref.p.radius[i] - 0.5 * (ref.p.radius[i] + ref.p.radius[j] - dist);
+        const double sg = ref.bonds.sigma(k), ta = ref.bonds.tau(k);
+        reference_breaks.push_back({0.1 * s, i, j,
+                                    sg >= ref.bonds.sigma_c[k] ? dem::BondFailure::tension_bending : dem::BondFailure::shear_twist,
+                                    sg, ta, ref.p.x[i] + d * (ri / dist)});
         ref.bonds.intact[k] = 0;
         ref.bonds.tension[k] = ref.bonds.twist[k] = 0.0;
         ref.bonds.shear[k] = ref.bonds.bending[k] = dem::Vec3::Zero();
@@ -138,6 +154,9 @@ TEST_CASE("every bond kernel gives the scalar law's bits", "[verification]") {
 
   const auto kernels = dem::bond_kernels();
   REQUIRE(std::string(kernels.front().name) == "sse2");
+  std::string names;
+  for (const dem::BondKernel& k : kernels) names += std::string(" ") + k.name;
+  WARN("bond kernels this processor runs, all tested:" << names);
   const int threads_before = omp_get_max_threads();
   const std::size_t threshold_before = dem::parallel_threshold();
   for (const dem::BondKernel& kernel : kernels)
@@ -159,7 +178,13 @@ TEST_CASE("every bond kernel gives the scalar law's bits", "[verification]") {
       CHECK(same_bits(run.bonds.twist, ref.bonds.twist));
       CHECK(same_bits(run.bonds.bending, ref.bonds.bending));
       CHECK(same_bits(run.bonds.intact, ref.bonds.intact));
-      CHECK(run.bonds.breaks.size() == broke);
+      REQUIRE(run.bonds.breaks.size() == broke);
+      for (std::size_t q = 0; q < broke; ++q) {  // field by field: the struct has padding
+        const dem::BondBreak &x = run.bonds.breaks[q], &y = reference_breaks[q];
+        CHECK((x.i == y.i && x.j == y.j && x.mode == y.mode && same_bits(std::vector<double>{x.time, x.sigma, x.tau},
+                                                                          std::vector<double>{y.time, y.sigma, y.tau}) &&
+               same_bits(std::vector<dem::Vec3>{x.position}, std::vector<dem::Vec3>{y.position})));
+      }
     }
   omp_set_num_threads(threads_before);
   dem::parallel_threshold() = threshold_before;
