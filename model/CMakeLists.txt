@@ -12,6 +12,10 @@ add_library(dem_core
   materials/materials.cpp
   particles/particles.cpp
   contact/registry.cpp
+  contact/contact_kernel.cpp
+  contact/contact_kernel_sse2.cpp
+  contact/contact_kernel_avx2.cpp
+  contact/contact_kernel_avx512.cpp
   walls/walls.cpp
   neighbours/neighbour_list.cpp
   bonds/bonds.cpp
@@ -25,16 +29,16 @@ target_include_directories(dem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dem_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # xsimd's headers only: Debian's xsimd target also asks to link "xtl", a library the kernels do not use.
 target_include_directories(dem_core PRIVATE ${xsimd_INCLUDE_DIRS})
-# One bond kernel per instruction set, each compiled for it alone and chosen at run time by what the
-# processor supports (bonds/bond_kernel.cpp). The whole build has -ffp-contract=off (no fused multiply-add),
+# One bond kernel and one contact kernel per instruction set, each compiled for it alone and chosen at run
+# time by what the processor supports (bonds/bond_kernel.cpp, contact/contact_kernel.cpp). The whole build has -ffp-contract=off (no fused multiply-add),
 # so every kernel rounds as the scalar law does; the test kernels.isolated checks that no other code of the
 # binaries came out with instructions beyond the baseline (e.g. an inline function the linker took from a kernel).
 if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  message(FATAL_ERROR "the SIMD bond kernels (model/bonds/bond_kernel_*.cpp) are written for x86-64, not ${CMAKE_SYSTEM_PROCESSOR}")
+  message(FATAL_ERROR "the SIMD kernels (model/bonds/bond_kernel_*.cpp, model/contact/contact_kernel_*.cpp) are written for x86-64, not ${CMAKE_SYSTEM_PROCESSOR}")
 endif()
-set_source_files_properties(bonds/bond_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+set_source_files_properties(bonds/bond_kernel_avx2.cpp contact/contact_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
 # GCC 12's own _mm512_sqrt_pd trips -W(maybe-)uninitialized: its operand _mm512_undefined_pd is meant so.
-set_source_files_properties(bonds/bond_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-Wno-uninitialized;-Wno-maybe-uninitialized")
+set_source_files_properties(bonds/bond_kernel_avx512.cpp contact/contact_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-Wno-uninitialized;-Wno-maybe-uninitialized")
 
 add_library(dem_rig
   experiments/impact.cpp

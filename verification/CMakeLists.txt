@@ -31,6 +31,7 @@ add_executable(verification_tests
   tests/test_composed_laws.cpp
   tests/test_fast_protocol.cpp
   tests/test_bond_kernels.cpp
+  tests/test_contact_kernels.cpp
 )
 target_link_libraries(verification_tests PRIVATE dem_verification dem_io Catch2::Catch2 ZLIB::ZLIB)
 target_include_directories(verification_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

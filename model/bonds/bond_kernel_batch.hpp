@@ -3,10 +3,8 @@
 // the per-instruction-set sources bond_kernel_<arch>.cpp, each compiled with its own flags and with
 // -ffp-contract=off. Each line is the scalar law's expression (docs/theory.md, the bond model) with its
 // operations in the order the scalar law performs them, so that every lane rounds exactly as the scalar
-// law does: Eigen sums the three terms of a dot product left to right, a cross product is
-// (a_y b_z - a_z b_y, a_z b_x - a_x b_z, a_x b_y - a_y b_x), a scalar chain k A dt v multiplies the
-// scalars first.
-#include <xsimd/xsimd.hpp>
+// law does (core/simd_lanes.hpp); a scalar chain k A dt v multiplies the scalars first.
+#include "core/simd_lanes.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -16,38 +14,11 @@
 
 namespace dem::bond_simd {
 
-template <class Arch>
-struct Lanes {
-  using B = xsimd::batch<double, Arch>;
-  static constexpr std::size_t W = B::size;
-  struct V3 {
-    B x, y, z;
-  };
-  static V3 add(const V3& a, const V3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-  static V3 sub(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-  static V3 scale(const V3& a, const B& s) { return {a.x * s, a.y * s, a.z * s}; }
-  static V3 divide(const V3& a, const B& s) { return {a.x / s, a.y / s, a.z / s}; }
-  static B dot(const V3& a, const V3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-  static V3 cross(const V3& a, const V3& b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-  }
-  static V3 select(const typename B::batch_bool_type& m, const V3& a, const V3& b) {
-    return {xsimd::select(m, a.x, b.x), xsimd::select(m, a.y, b.y), xsimd::select(m, a.z, b.z)};
-  }
-  // Rodrigues' turn about the unit axis k: v c + (k x v) s + k (k . v)(1 - c).
-  static V3 turn(const V3& v, const V3& k, const B& c, const B& s) {
-    return add(add(scale(v, c), scale(cross(k, v), s)), scale(k, dot(k, v) * (B(1.0) - c)));
-  }
-  // into_tangent_plane (core/vec.hpp): v projected on the plane normal to n, its length kept.
-  static V3 into_tangent_plane(const V3& v, const V3& n) {
-    const B len2 = dot(v, v);
-    const V3 p = sub(v, scale(n, dot(n, v)));
-    const B plen2 = dot(p, p);
-    const V3 kept = scale(p, xsimd::sqrt(len2 / plen2));
-    const V3 zero{B(0.0), B(0.0), B(0.0)};
-    return select(len2 == B(0.0), v, select(plen2 == B(0.0), zero, kept));
-  }
-};
+// Rodrigues' turn about the unit axis k: v c + (k x v) s + k (k . v)(1 - c).
+template <class L>
+typename L::V3 turn(const typename L::V3& v, const typename L::V3& k, const typename L::B& c, const typename L::B& s) {
+  return L::add(L::add(L::scale(v, c), L::scale(L::cross(k, v), s)), L::scale(k, L::dot(k, v) * (typename L::B(1.0) - c)));
+}
 
 // Gathered inputs of one batch, one row of W lanes per scalar.
 enum Field : std::size_t {
@@ -57,7 +28,7 @@ enum Field : std::size_t {
 
 template <class Arch>
 void run(const BondArrays& a, std::size_t begin, std::size_t end) {
-  using L = Lanes<Arch>;
+  using L = simd::Lanes<Arch>;
   using B = typename L::B;
   using V3 = typename L::V3;
   constexpr std::size_t W = L::W;
@@ -124,8 +95,8 @@ void run(const BondArrays& a, std::size_t begin, std::size_t end) {
     const V3 axis = L::divide(wmean, wm);
     const B c = B::load_aligned(cos_lane), s = B::load_aligned(sin_lane);
     V3 shear = load3(Sx), bending = load3(Bx);
-    shear = L::select(turns, L::turn(shear, axis, c, s), shear);
-    bending = L::select(turns, L::turn(bending, axis, c, s), bending);
+    shear = L::select(turns, turn<L>(shear, axis, c, s), shear);
+    bending = L::select(turns, turn<L>(bending, axis, c, s), bending);
     shear = L::into_tangent_plane(shear, n);
     bending = L::into_tangent_plane(bending, n);
 
@@ -151,9 +122,7 @@ void run(const BondArrays& a, std::size_t begin, std::size_t end) {
 
     const V3 f = L::add(L::scale(n, tension), shear);
     const V3 ti = L::add(L::add(L::scale(n, twist), bending), L::cross(rin, shear));
-    // -twist by flipping the sign bit, as the scalar negation does (xsimd's AVX-512 minus is 0 - x, which
-    // turns -twist of a +0 twist into +0 instead of -0).
-    const B minus_twist = twist ^ B(-0.0);
+    const B minus_twist = L::negate(twist);
     const V3 tj = L::add(L::sub(L::scale(n, minus_twist), bending), L::cross(rjn, shear));
 
     // Rows of out: Fn, S (3), Mn, M_t (3), f_i (3), t_i (3), t_j (3), broke.

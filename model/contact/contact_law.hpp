@@ -11,6 +11,7 @@
 #include <utility>
 #include <string_view>
 
+#include "contact/law_options.hpp"
 #include "core/vec.hpp"
 #include "materials/materials.hpp"
 
@@ -54,16 +55,6 @@ struct ContactForce {
   Vec3 on_i(const Vec3& n) const { return tangential - normal * n; }
 };
 
-// How the tensile part of the normal damping near separation is treated (docs/theory.md, the contact model).
-enum class TensileDamping { keep, clip };
-
-// What a law's tangential history holds, and so how its tangential force answers a change of the
-// overlap while the contact sticks (docs/theory.md, tangential history):
-//   total_displacement: Ft = -St(dn) xi, a function of the current overlap and displacement xi;
-//   incremental_force:  dFt = -St(dn) vt dt, so Ft keeps the stiffness of the overlap it was built at.
-// The law-specific catalogue cases check each law against the closed form of its own kind.
-enum class TangentialSpring { total_displacement, incremental_force };
-
 template <class L>
 concept ContactLaw = requires(const L law, const PairParams& p, const ContactState& s, ContactHistory& h) {
   { L::name } -> std::convertible_to<std::string_view>;
@@ -73,8 +64,5 @@ concept ContactLaw = requires(const L law, const PairParams& p, const ContactSta
   { law.tensile } -> std::convertible_to<TensileDamping>;
   { L::spring } -> std::convertible_to<TangentialSpring>;
 };
-
-// sqrt(5/6), the EDEM damping prefactor (Tsuji et al. 1992 form as given in the EDEM theory guide).
-inline constexpr double sqrt_5_6 = 0.91287092917527685576;
 
 }  // namespace dem

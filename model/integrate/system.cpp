@@ -1,6 +1,8 @@
 #include "integrate/system.hpp"
 
+#include "contact/contact_kernel.hpp"
 #include "core/parallel.hpp"
+#include "integrate/contact_pass.hpp"
 
 #include <algorithm>
 #include <array>
@@ -9,31 +11,10 @@
 #include <sstream>
 #include <string>
 #include <stdexcept>
+#include <type_traits>
 
 namespace dem {
 
-namespace {
-// Geometry and relative velocities of a sphere-sphere contact (n from i to j, common contact point).
-// vp, wp: the predicted end-of-step velocities and spins, for the damping (see ContactState).
-[[gnu::always_inline]] inline ContactState pair_state(const Particles& p, const std::vector<Vec3>& vp,
-                                                      const std::vector<Vec3>& wp, std::size_t i, std::size_t j,
-                                                      double dt) {
-  ContactState s;
-  const Vec3 d = p.x[j] - p.x[i];
-  const double dist = d.norm();
-  s.overlap = p.radius[i] + p.radius[j] - dist;
-  s.n = d / dist;
-  const double half = 0.5 * s.overlap;
-  const double ri = p.radius[i] - half, rj = p.radius[j] - half;
-  s.vrel = (p.v[i] + p.w[i].cross(ri * s.n)) - (p.v[j] - p.w[j].cross(rj * s.n));
-  s.vrel_damping = (vp[i] + wp[i].cross(ri * s.n)) - (vp[j] - wp[j].cross(rj * s.n));
-  s.wrel_damping = wp[i] - wp[j];
-  s.Rstar = 1.0 / (1.0 / p.radius[i] + 1.0 / p.radius[j]);
-  s.mstar = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
-  s.dt = dt;
-  return s;
-}
-}  // namespace
 
 void System::initialise() {
   if (!(settings.dt > 0.0)) throw std::invalid_argument("settings.dt must be > 0");
@@ -138,30 +119,34 @@ void System::refresh_neighbours() {
 
 template <class Law>
 void System::sphere_contacts(const Law& law) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(ContactHistory) == sizeof(Vec3) &&
+                sizeof(Pair) == 2 * sizeof(std::uint32_t));
   const auto& pairs = neighbours_.pairs();
   const std::size_t np = pairs.size();
-  const double dt = settings.dt;
-  const Particles& p = particles;
-#pragma omp parallel for schedule(static) if (parallel_worthwhile(np))
-  for (std::size_t k = 0; k < np; ++k) {
-    const std::uint32_t i = pairs[k].i, j = pairs[k].j;
-    const double reach = p.radius[i] + p.radius[j];
-    if ((p.x[j] - p.x[i]).squaredNorm() >= reach * reach) {
-      if (touching_[k]) {  // the contact just ended (slots of pairs apart already hold zeros)
-        history_[k] = {};
-        touching_[k] = 0;
-        pair_f_[k] = pair_ti_[k] = pair_tj_[k] = Vec3::Zero();
-      }
-      continue;
+  Particles& p = particles;
+  auto flat = [](auto& v) { return reinterpret_cast<decltype(v.data()->data())>(v.data()); };
+  const PairArrays a{reinterpret_cast<const std::uint32_t*>(pairs.data()), flat(p.x), flat(p.v), flat(p.w),
+                     flat(v_pred_), flat(w_pred_), p.radius.data(), p.inv_mass.data(), p.material.data(),
+                     materials.pair_table(), static_cast<std::size_t>(materials.size()),
+                     reinterpret_cast<double*>(history_.data()), touching_.data(), flat(pair_f_), flat(pair_ti_),
+                     flat(pair_tj_), settings.dt, law.tensile};
+  // The Hertz-Mindlin laws on SIMD batches (contact/contact_kernel.hpp), any other law pair by pair; the
+  // two give the same bits. Each thread takes one contiguous block of pairs, and no pair's result
+  // depends on another's, so the bits do not depend on the thread count either.
+  auto pass = [&](std::size_t begin, std::size_t end) {
+    if constexpr (std::is_same_v<Law, HertzMindlinEDEM> || std::is_same_v<Law, HertzMindlinIncremental>)
+      default_contact_kernel(Law::spring).run(a, begin, end);
+    else
+      scalar_contact_pass(law, a, begin, end);
+  };
+  if (parallel_worthwhile(np)) {
+#pragma omp parallel
+    {
+      const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(omp_get_num_threads());
+      pass(np * t / T, np * (t + 1) / T);
     }
-    const ContactState s = pair_state(p, v_pred_, w_pred_, i, j, dt);
-    const ContactForce c =
-        law.evaluate(materials.pair(p.material[i], p.material[j]), s, history_[k]);
-    const double half = 0.5 * s.overlap;
-    touching_[k] = 1;
-    pair_f_[k] = c.on_i(s.n);
-    pair_ti_[k] = ((p.radius[i] - half) * s.n).cross(c.tangential) + c.rolling;
-    pair_tj_[k] = ((p.radius[j] - half) * s.n).cross(c.tangential) - c.rolling;
+  } else {
+    pass(0, np);
   }
 }
 

@@ -60,6 +60,7 @@ class MaterialTable {
   // Mix all pairs; call after the last add/set_pair_material and before the force loop.
   void finalise();
   const PairParams& pair(int a, int b) const { return pairs_[a * n_ + b]; }
+  const PairParams* pair_table() const { return pairs_.data(); }  // pair(a, b) at a * size() + b
   const PairParams& wall_pair(int particle_mat, int wall_mat) const { return wall_pairs_[particle_mat * n_ + wall_mat]; }
   const PairMaterial& pair_material(int a, int b) const { return pair_materials_[a * n_ + b]; }
 

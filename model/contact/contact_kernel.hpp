@@ -1,0 +1,47 @@
+#pragma once
+// The sphere-sphere contact pass of the Hertz-Mindlin laws (hertz_mindlin.hpp) on SIMD batches of
+// touching pairs, one kernel per instruction set (xsimd). Every kernel performs, lane by lane, exactly
+// the IEEE operations of the scalar pass (integrate/contact_pass.hpp: the contact state, then the
+// composed law's parts, then the torques) in the same order, so all of them give the same bits as the
+// scalar law; the verification test "every contact kernel gives the scalar law's bits" holds them to
+// it (docs/benchmarks.md, kernels). Other laws, and the wall contacts, use the scalar law.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "contact/law_options.hpp"
+#include "materials/materials.hpp"
+
+namespace dem {
+
+// Raw views of the pair list, the particles, the pair tables and the pass's output (a Vec3 and a
+// ContactHistory are three doubles), so that the kernels, compiled with their own instruction-set
+// flags, share no inline code with the rest.
+struct PairArrays {
+  const std::uint32_t* pair;  // i, j of pair k at 2k, 2k + 1
+  const double *x, *v, *w;    // particles: position, half-step velocity and spin
+  const double *v_pred, *w_pred;  // predicted end-of-step velocity and spin (ContactState)
+  const double *radius, *inv_mass;
+  const int* material;
+  const PairParams* params;  // params[a * materials + b] for materials a, b
+  std::size_t materials;
+  double* history;         // ContactHistory::tangential of pair k at 3k (advanced in place)
+  std::uint8_t* touching;  // 1 while the pair touches
+  double *f, *t_i, *t_j;   // force on i, torque on i and on j of pair k at 3k (zero for pairs apart)
+  double dt;
+  TensileDamping tensile;
+};
+
+struct ContactKernel {
+  const char* name;   // "sse2", "avx2" or "avx512"
+  std::size_t lanes;  // contacts per batch
+  // One step of the pairs [begin, end): pairs apart are cleared, touching ones evaluated.
+  void (*run)(const PairArrays&, std::size_t begin, std::size_t end);
+};
+
+// The kernels of one law that this build has and this processor runs, narrowest first (sse2 always).
+std::span<const ContactKernel> contact_kernels(TangentialSpring spring);
+// The widest of them: the one the sphere-sphere pass uses.
+const ContactKernel& default_contact_kernel(TangentialSpring spring);
+
+}  // namespace dem

@@ -1,0 +1,9 @@
+// The contact kernels for avx512 (compiled with its instruction-set flags and -ffp-contract=off: model/CMakeLists.txt).
+#include "contact/contact_kernel_batch.hpp"
+
+namespace dem::contact_simd {
+using A = xsimd::avx512f;
+extern constinit const ContactKernel avx512_kernels[2]{
+    {"avx512", xsimd::batch<double, A>::size, &run<A, TangentialSpring::total_displacement>},
+    {"avx512", xsimd::batch<double, A>::size, &run<A, TangentialSpring::incremental_force>}};
+}  // namespace dem::contact_simd

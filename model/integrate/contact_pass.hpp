@@ -1,0 +1,74 @@
+#pragma once
+// The sphere-sphere contact pass with any contact law, pair by pair: the contact state (geometry and
+// relative velocities, n from i to j, common contact point), the law, the torques. The Hertz-Mindlin
+// laws run the same pass on SIMD batches with the same bits (contact/contact_kernel.hpp); this one
+// serves every other law and is the kernels' reference in the verification tests.
+#include "contact/contact_kernel.hpp"
+#include "contact/contact_law.hpp"
+
+namespace dem {
+
+struct SphereView {
+  Vec3 x, v, w, vp, wp;  // position, half-step velocity and spin, predicted end-of-step ones (ContactState)
+  double radius, inv_mass;
+};
+
+[[gnu::always_inline]] inline ContactState pair_state(const SphereView& i, const SphereView& j, double dt) {
+  ContactState s;
+  const Vec3 d = j.x - i.x;
+  const double dist = d.norm();
+  s.overlap = i.radius + j.radius - dist;
+  s.n = d / dist;
+  const double half = 0.5 * s.overlap;
+  const double ri = i.radius - half, rj = j.radius - half;
+  s.vrel = (i.v + i.w.cross(ri * s.n)) - (j.v - j.w.cross(rj * s.n));
+  s.vrel_damping = (i.vp + i.wp.cross(ri * s.n)) - (j.vp - j.wp.cross(rj * s.n));
+  s.wrel_damping = i.wp - j.wp;
+  s.Rstar = 1.0 / (1.0 / i.radius + 1.0 / j.radius);
+  s.mstar = 1.0 / (i.inv_mass + j.inv_mass);
+  s.dt = dt;
+  return s;
+}
+
+// Whether two spheres at xi, xj with radii ri, rj are in contact: not at least their reach apart.
+[[gnu::always_inline]] inline bool spheres_touch(const Vec3& xi, const Vec3& xj, double ri, double rj) {
+  const double reach = ri + rj;
+  return !((xj - xi).squaredNorm() >= reach * reach);
+}
+
+inline Vec3 load3(const double* a, std::size_t k) { return {a[3 * k], a[3 * k + 1], a[3 * k + 2]}; }
+inline void store3(double* a, std::size_t k, const Vec3& v) {
+  a[3 * k] = v.x();
+  a[3 * k + 1] = v.y();
+  a[3 * k + 2] = v.z();
+}
+
+inline SphereView sphere_view(const PairArrays& a, std::size_t i) {
+  return {load3(a.x, i), load3(a.v, i), load3(a.w, i), load3(a.v_pred, i), load3(a.w_pred, i), a.radius[i], a.inv_mass[i]};
+}
+
+// One step of the pairs [begin, end): pairs apart are cleared, touching ones evaluated with the law.
+template <class Law>
+void scalar_contact_pass(const Law& law, const PairArrays& a, std::size_t begin, std::size_t end) {
+  for (std::size_t k = begin; k < end; ++k) {
+    const std::uint32_t i = a.pair[2 * k], j = a.pair[2 * k + 1];
+    if (!spheres_touch(load3(a.x, i), load3(a.x, j), a.radius[i], a.radius[j])) {
+      if (a.touching[k]) {  // the contact just ended (slots of pairs apart already hold zeros)
+        a.touching[k] = 0;
+        for (double* slot : {a.history, a.f, a.t_i, a.t_j}) store3(slot, k, Vec3::Zero());
+      }
+      continue;
+    }
+    const ContactState s = pair_state(sphere_view(a, i), sphere_view(a, j), a.dt);
+    ContactHistory h{load3(a.history, k)};
+    const ContactForce c = law.evaluate(a.params[static_cast<std::size_t>(a.material[i]) * a.materials + a.material[j]], s, h);
+    const double half = 0.5 * s.overlap;
+    a.touching[k] = 1;
+    store3(a.history, k, h.tangential);
+    store3(a.f, k, c.on_i(s.n));
+    store3(a.t_i, k, ((a.radius[i] - half) * s.n).cross(c.tangential) + c.rolling);
+    store3(a.t_j, k, ((a.radius[j] - half) * s.n).cross(c.tangential) - c.rolling);
+  }
+}
+
+}  // namespace dem
