@@ -20,19 +20,13 @@ typename L::V3 turn(const typename L::V3& v, const typename L::V3& k, const type
   return L::add(L::add(L::scale(v, c), L::scale(L::cross(k, v), s)), L::scale(k, L::dot(k, v) * (typename L::B(1.0) - c)));
 }
 
-// Gathered inputs of one batch, one row of W lanes per scalar.
-enum Field : std::size_t {
-  xi, yi, zi, xj, yj, zj, vxi, vyi, vzi, vxj, vyj, vzj, wxi, wyi, wzi, wxj, wyj, wzj, Ri, Rj,
-  Fn, Sx, Sy, Sz, Mn, Bx, By, Bz, A, J, kn, kt, RB, sig_c, tau_c, field_count
-};
-
 template <class Arch>
 void run(const BondArrays& a, std::size_t begin, std::size_t end) {
   using L = simd::Lanes<Arch>;
   using B = typename L::B;
   using V3 = typename L::V3;
   constexpr std::size_t W = L::W;
-  alignas(64) double in[field_count][W];
+  alignas(64) std::int64_t lane_i3[W], lane_j3[W], lane_i[W], lane_j[W], lane_b[W], lane_b3[W];
   alignas(64) double out[18][W];
   alignas(64) double angle[W], cos_lane[W], sin_lane[W];
   std::size_t bond[W];
@@ -47,43 +41,27 @@ void run(const BondArrays& a, std::size_t begin, std::size_t end) {
     for (std::size_t l = m; l < W; ++l) bond[l] = bond[0];
     for (std::size_t l = 0; l < W; ++l) {
       const std::size_t b = bond[l], i = a.pair[2 * b], j = a.pair[2 * b + 1];
-      for (std::size_t c = 0; c < 3; ++c) {
-        in[xi + c][l] = a.x[3 * i + c];
-        in[xj + c][l] = a.x[3 * j + c];
-        in[vxi + c][l] = a.v[3 * i + c];
-        in[vxj + c][l] = a.v[3 * j + c];
-        in[wxi + c][l] = a.w[3 * i + c];
-        in[wxj + c][l] = a.w[3 * j + c];
-        in[Sx + c][l] = a.shear[3 * b + c];
-        in[Bx + c][l] = a.bending[3 * b + c];
-      }
-      in[Ri][l] = a.radius[i];
-      in[Rj][l] = a.radius[j];
-      in[Fn][l] = a.tension[b];
-      in[Mn][l] = a.twist[b];
-      in[A][l] = a.area[b];
-      in[J][l] = a.polar[b];
-      in[kn][l] = a.kn[b];
-      in[kt][l] = a.kt[b];
-      in[RB][l] = a.bond_radius[b];
-      in[sig_c][l] = a.sigma_c[b];
-      in[tau_c][l] = a.tau_c[b];
+      lane_i[l] = static_cast<std::int64_t>(i);
+      lane_j[l] = static_cast<std::int64_t>(j);
+      lane_b[l] = static_cast<std::int64_t>(b);
+      lane_i3[l] = 3 * lane_i[l];
+      lane_j3[l] = 3 * lane_j[l];
+      lane_b3[l] = 3 * lane_b[l];
     }
-    auto load = [&](Field f) { return B::load_aligned(in[f]); };
-    auto load3 = [&](Field f) { return V3{load(f), B::load_aligned(in[f + 1]), B::load_aligned(in[f + 2])}; };
+    auto bond_value = [&](const double* field) { return L::gather(field, lane_b); };
     const B dt(a.dt);
 
-    const V3 d = L::sub(load3(xj), load3(xi));
+    const V3 d = L::sub(L::gather3(a.x, lane_j3), L::gather3(a.x, lane_i3));
     const B dist = xsimd::sqrt(L::dot(d, d));
     const V3 n = L::divide(d, dist);
     // Common contact point: lever arms r_i = R_i - overlap/2, r_j = R_j - overlap/2.
-    const B Rib = load(Ri), Rjb = load(Rj);
+    const B Rib = L::gather(a.radius, lane_i), Rjb = L::gather(a.radius, lane_j);
     const B half_overlap = B(0.5) * (Rib + Rjb - dist);
     const B ri = Rib - half_overlap, rj = Rjb - half_overlap;
 
     // Turn the stored shear force and moments by the mean spin over dt, then back into the tangent plane
     // (this keeps a rigidly rotating bond free of spurious load).
-    const V3 wi = load3(wxi), wj = load3(wxj);
+    const V3 wi = L::gather3(a.w, lane_i3), wj = L::gather3(a.w, lane_j3);
     const V3 wmean = L::scale(L::add(wi, wj), B(0.5));
     const B wm = xsimd::sqrt(L::dot(wmean, wmean));
     (wm * dt).store_aligned(angle);
@@ -94,31 +72,31 @@ void run(const BondArrays& a, std::size_t begin, std::size_t end) {
     const auto turns = wm > B(0.0);
     const V3 axis = L::divide(wmean, wm);
     const B c = B::load_aligned(cos_lane), s = B::load_aligned(sin_lane);
-    V3 shear = load3(Sx), bending = load3(Bx);
+    V3 shear = L::gather3(a.shear, lane_b3), bending = L::gather3(a.bending, lane_b3);
     shear = L::select(turns, turn<L>(shear, axis, c, s), shear);
     bending = L::select(turns, turn<L>(bending, axis, c, s), bending);
     shear = L::into_tangent_plane(shear, n);
     bending = L::into_tangent_plane(bending, n);
 
     const V3 rin = L::scale(n, ri), rjn = L::scale(n, rj);
-    const V3 vrel = L::sub(L::add(load3(vxi), L::cross(wi, rin)), L::sub(load3(vxj), L::cross(wj, rjn)));
+    const V3 vrel = L::sub(L::add(L::gather3(a.v, lane_i3), L::cross(wi, rin)), L::sub(L::gather3(a.v, lane_j3), L::cross(wj, rjn)));
     const B vn = L::dot(vrel, n);
     const V3 vt = L::sub(vrel, L::scale(n, vn));
     const V3 wrel = L::sub(wi, wj);
     const B wn = L::dot(wrel, n);
     const V3 wt = L::sub(wrel, L::scale(n, wn));
 
-    const B Ab = load(A), Jb = load(J), knb = load(kn), ktb = load(kt);
-    const B tension = load(Fn) - knb * Ab * vn * dt;
+    const B Ab = bond_value(a.area), Jb = bond_value(a.polar), knb = bond_value(a.kn), ktb = bond_value(a.kt);
+    const B tension = bond_value(a.tension) - knb * Ab * vn * dt;
     shear = L::sub(shear, L::scale(vt, ktb * Ab * dt));
-    const B twist = load(Mn) - ktb * Jb * wn * dt;
+    const B twist = bond_value(a.twist) - ktb * Jb * wn * dt;
     bending = L::sub(bending, L::scale(wt, knb * B(0.5) * Jb * dt));
 
     // Breakage: sigma = Fn/A + 2|Mt| R_B/J, tau = |Ft|/A + |Mn| R_B/J.
-    const B RBb = load(RB);
+    const B RBb = bond_value(a.bond_radius);
     const B sigma = tension / Ab + B(2.0) * xsimd::sqrt(L::dot(bending, bending)) * RBb / Jb;
     const B tau = xsimd::sqrt(L::dot(shear, shear)) / Ab + xsimd::abs(twist) * RBb / Jb;
-    const auto breaks = (sigma >= load(sig_c)) | (tau >= load(tau_c));
+    const auto breaks = (sigma >= bond_value(a.sigma_c)) | (tau >= bond_value(a.tau_c));
 
     const V3 f = L::add(L::scale(n, tension), shear);
     const V3 ti = L::add(L::add(L::scale(n, twist), bending), L::cross(rin, shear));

@@ -1,10 +1,10 @@
 #pragma once
-// The sphere-sphere contact pass of the Hertz-Mindlin laws (hertz_mindlin.hpp) on SIMD batches of
-// touching pairs, one kernel per instruction set (xsimd). Every kernel performs, lane by lane, exactly
-// the IEEE operations of the scalar pass (integrate/contact_pass.hpp: the contact state, then the
-// composed law's parts, then the torques) in the same order, so all of them give the same bits as the
-// scalar law; the verification test "every contact kernel gives the scalar law's bits" holds them to
-// it (docs/benchmarks.md, kernels). Other laws, and the wall contacts, use the scalar law.
+// The contact passes of the Hertz-Mindlin laws (hertz_mindlin.hpp), sphere-sphere and sphere-wall, on
+// SIMD batches of contacts, one kernel per instruction set (xsimd). Every kernel performs, lane by lane,
+// exactly the IEEE operations of the scalar passes (integrate/contact_pass.hpp: the contact state, then
+// the composed law's parts, then the torques) in the same order, so all of them give the same bits as
+// the scalar law; the verification test "every contact kernel gives the scalar law's bits" holds them
+// to it (docs/benchmarks.md, SIMD contact kernels). Other laws use the scalar passes.
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -32,11 +32,31 @@ struct PairArrays {
   TensileDamping tensile;
 };
 
+// Raw views of one step's sphere-wall touches (the system finds them: walls/walls.hpp, touch), the
+// particles, the wall pair table and the pass's output. Per slot = particle * walls + wall.
+struct WallTouchArrays {
+  const std::uint32_t* slot;  // touch t is at slot[t]
+  std::size_t walls;
+  const double *overlap, *normal;  // per slot: the touch's overlap and unit normal towards the wall
+  const double *v, *w, *v_pred, *w_pred, *radius, *mass;  // particles
+  const int* material;
+  const double* wall_velocity;  // per wall
+  const int* wall_material;
+  const PairParams* params;  // wall_pair(a, b) at a * materials + b: particle material a, wall material b
+  std::size_t materials;
+  double* history;  // per slot: ContactHistory::tangential (advanced in place)
+  double *f, *t;    // per slot: force and torque on the particle
+  double dt;
+  TensileDamping tensile;
+};
+
 struct ContactKernel {
   const char* name;   // "sse2", "avx2" or "avx512"
   std::size_t lanes;  // contacts per batch
   // One step of the pairs [begin, end): pairs apart are cleared, touching ones evaluated.
   void (*run)(const PairArrays&, std::size_t begin, std::size_t end);
+  // One step of the sphere-wall touches [begin, end).
+  void (*walls)(const WallTouchArrays&, std::size_t begin, std::size_t end);
 };
 
 // The kernels of one law that this build has and this processor runs, narrowest first (sse2 always).

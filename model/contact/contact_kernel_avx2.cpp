@@ -4,6 +4,8 @@
 namespace dem::contact_simd {
 using A = xsimd::avx2;
 extern constinit const ContactKernel avx2_kernels[2]{
-    {"avx2", xsimd::batch<double, A>::size, &run<A, TangentialSpring::total_displacement>},
-    {"avx2", xsimd::batch<double, A>::size, &run<A, TangentialSpring::incremental_force>}};
+    {"avx2", xsimd::batch<double, A>::size, &run<A, TangentialSpring::total_displacement>,
+     &run_walls<A, TangentialSpring::total_displacement>},
+    {"avx2", xsimd::batch<double, A>::size, &run<A, TangentialSpring::incremental_force>,
+     &run_walls<A, TangentialSpring::incremental_force>}};
 }  // namespace dem::contact_simd

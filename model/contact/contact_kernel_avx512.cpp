@@ -4,6 +4,8 @@
 namespace dem::contact_simd {
 using A = xsimd::avx512f;
 extern constinit const ContactKernel avx512_kernels[2]{
-    {"avx512", xsimd::batch<double, A>::size, &run<A, TangentialSpring::total_displacement>},
-    {"avx512", xsimd::batch<double, A>::size, &run<A, TangentialSpring::incremental_force>}};
+    {"avx512", xsimd::batch<double, A>::size, &run<A, TangentialSpring::total_displacement>,
+     &run_walls<A, TangentialSpring::total_displacement>},
+    {"avx512", xsimd::batch<double, A>::size, &run<A, TangentialSpring::incremental_force>,
+     &run_walls<A, TangentialSpring::incremental_force>}};
 }  // namespace dem::contact_simd

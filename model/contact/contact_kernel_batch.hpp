@@ -1,10 +1,10 @@
 #pragma once
-// The sphere-sphere contact pass of the Hertz-Mindlin laws on one SIMD batch of touching pairs at a
-// time, for the instruction set Arch; included only by the per-instruction-set sources
+// The contact passes of the Hertz-Mindlin laws, sphere-sphere and sphere-wall, on one SIMD batch of
+// touching contacts at a time, for the instruction set Arch; included only by the per-instruction-set sources
 // contact_kernel_<arch>.cpp, each compiled with its own flags and with -ffp-contract=off. Each line is
 // the scalar expression it stands for, with its operations in the same order, so that every lane rounds
 // exactly as the scalar pass does (core/simd_lanes.hpp):
-//   the contact state       integrate/contact_pass.hpp
+//   the contact state       integrate/contact_pass.hpp (pair_state, wall_state)
 //   Hertz normal            contact/parts/hertz_normal.hpp        a = sqrt(R* dn), Fn = 4/3 E* a dn
 //   EDEM damping            contact/parts/edem_damping.hpp        d = -2 sqrt(5/6) beta sqrt(a m*)
 //   Mindlin tangential      contact/parts/mindlin_tangential.hpp  St = 8 G* a, Coulomb cap mu Fn_elastic
@@ -12,7 +12,7 @@
 //   torques                 integrate/contact_pass.hpp
 // A branch of the scalar law is a select of both sides here; the side not taken may divide by zero in
 // its lane and is discarded.
-#include <cstddef>
+#include <cstddef>  // offsetof
 #include <cstdint>
 
 #include "contact/contact_kernel.hpp"
@@ -20,14 +20,73 @@
 
 namespace dem::contact_simd {
 
-// Gathered inputs of one batch, one row of W lanes per scalar.
-enum Field : std::size_t {
-  xi, yi, zi, xj, yj, zj, vxi, vyi, vzi, vxj, vyj, vzj, wxi, wyi, wzi, wxj, wyj, wzj,
-  pvxi, pvyi, pvzi, pvxj, pvyj, pvzj, pwxi, pwyi, pwzi, pwxj, pwyj, pwzj, Ri, Rj, imi, imj,
-  Estar, Gstar, beta, mu, mu_r, sqrt_2E, sqrt_8G, hx, hy, hz, field_count
+// A contact's state in lanes (pair_state, wall_state) and what the law gives: the total normal force,
+// the tangential force and the rolling moment on body i, the advanced history.
+template <class L>
+struct State {
+  typename L::B overlap;
+  typename L::V3 n, vrel, vrel_d, wrel_d;  // vrel_d, wrel_d: predicted end-of-step (ContactState)
+  typename L::B Rstar, mstar;
 };
-// Rows of the output block: history (3), force on i (3), torque on i (3), torque on j (3).
-enum Out : std::size_t { oh = 0, of = 3, oti = 6, otj = 9, out_count = 12 };
+template <class L>
+struct Law {
+  typename L::B fn;
+  typename L::V3 ft, rolling, history;
+};
+
+// The law of hertz_mindlin.hpp, part by part. param(offsetof(PairParams, field)) gathers a field of the
+// lanes' pair parameters; stored is the history of the step before.
+template <class L, TangentialSpring Spring, class Param>
+Law<L> hertz_mindlin(const State<L>& s, const Param& param, const typename L::V3& stored, double step,
+                     TensileDamping tensile) {
+  using B = typename L::B;
+  using V3 = typename L::V3;
+  const B dt(step), zero(0.0);
+  // Hertz normal part.
+  const B Estar = param(offsetof(PairParams, Estar));
+  const B contact_radius = xsimd::sqrt(s.Rstar * s.overlap);
+  const B fn_elastic = B(4.0 / 3.0) * Estar * contact_radius * s.overlap;
+  // EDEM damping part.
+  const B beta = param(offsetof(PairParams, beta));
+  const B sqrt_2Estar = param(offsetof(PairParams, sqrt_2Estar)), sqrt_8Gstar = param(offsetof(PairParams, sqrt_8Gstar));
+  const B damping = B(-2.0 * sqrt_5_6) * beta * xsimd::sqrt(contact_radius * s.mstar);
+  B fn = fn_elastic + damping * sqrt_2Estar * L::dot(s.vrel_d, s.n);
+  if (tensile == TensileDamping::clip) fn = xsimd::select(fn < zero, zero, fn);
+  const B tangential_damping = damping * sqrt_8Gstar;
+
+  // Mindlin tangential part with the Coulomb cap on the elastic normal force.
+  const B Gstar = param(offsetof(PairParams, Gstar));
+  const B St = B(8.0) * Gstar * contact_radius;
+  const V3 vt = L::sub(s.vrel, L::scale(s.n, L::dot(s.vrel, s.n)));
+  const V3 vt_d = L::sub(s.vrel_d, L::scale(s.n, L::dot(s.vrel_d, s.n)));
+  V3 history = L::into_tangent_plane(stored, s.n);
+  V3 ft;
+  if constexpr (Spring == TangentialSpring::total_displacement) {
+    history = L::add(history, L::scale(vt, dt));
+    ft = L::sub(L::scale(history, L::negate(St)), L::scale(vt_d, tangential_damping));
+  } else {
+    history = L::sub(history, L::scale(L::scale(vt, St), dt));
+    ft = L::sub(history, L::scale(vt_d, tangential_damping));
+  }
+  const B mu = param(offsetof(PairParams, mu));
+  const B limit = mu * fn_elastic;
+  const B mag2 = L::dot(ft, ft);
+  const auto slides = !(mag2 <= limit * limit);
+  const V3 capped = L::scale(ft, limit / xsimd::sqrt(mag2));
+  ft = L::select(slides, capped, ft);
+  if constexpr (Spring == TangentialSpring::total_displacement)
+    history = L::select(slides, L::divide(L::negate(capped), St), history);
+  else
+    history = L::select(slides, capped, history);
+
+  // Constant-torque rolling part.
+  const B mu_r = param(offsetof(PairParams, mu_r));
+  const V3 roll = L::sub(s.wrel_d, L::scale(s.n, L::dot(s.wrel_d, s.n)));
+  const B speed = xsimd::sqrt(L::dot(roll, roll));
+  const auto rolls = (mu_r > zero) & (fn > zero) & (speed > zero);
+  const V3 rolling = L::select(rolls, L::scale(roll, L::negate(mu_r) * s.Rstar * fn / speed), V3{zero, zero, zero});
+  return {fn, ft, rolling, history};
+}
 
 template <class Arch, TangentialSpring Spring>
 void run(const PairArrays& a, std::size_t begin, std::size_t end) {
@@ -35,9 +94,15 @@ void run(const PairArrays& a, std::size_t begin, std::size_t end) {
   using B = typename L::B;
   using V3 = typename L::V3;
   constexpr std::size_t W = L::W;
-  alignas(64) double in[field_count][W];
-  alignas(64) double out[out_count][W];
+  // Lane indices of one batch, in doubles from each array's start: sphere i and j (per sphere and per
+  // vector), the pair (per vector), the material pair's PairParams.
+  alignas(64) std::int64_t lane_i[W], lane_j[W], lane_i3[W], lane_j3[W], lane_k3[W], lane_p[W];
   std::size_t pair[W];
+  static_assert(sizeof(PairParams) % sizeof(double) == 0);
+  constexpr std::int64_t params_stride = sizeof(PairParams) / sizeof(double);
+  auto param = [&](std::size_t byte_offset) {
+    return L::gather(reinterpret_cast<const double*>(a.params) + byte_offset / sizeof(double), lane_p);
+  };
 
   std::size_t k = begin;
   while (k < end) {
@@ -58,107 +123,118 @@ void run(const PairArrays& a, std::size_t begin, std::size_t end) {
       pair[m++] = k;
     }
     if (m == 0) break;
-    for (std::size_t l = m; l < W; ++l) pair[l] = pair[0];
     for (std::size_t l = 0; l < W; ++l) {
-      const std::size_t c = pair[l], i = a.pair[2 * c], j = a.pair[2 * c + 1];
-      for (std::size_t q = 0; q < 3; ++q) {
-        in[xi + q][l] = a.x[3 * i + q];
-        in[xj + q][l] = a.x[3 * j + q];
-        in[vxi + q][l] = a.v[3 * i + q];
-        in[vxj + q][l] = a.v[3 * j + q];
-        in[wxi + q][l] = a.w[3 * i + q];
-        in[wxj + q][l] = a.w[3 * j + q];
-        in[pvxi + q][l] = a.v_pred[3 * i + q];
-        in[pvxj + q][l] = a.v_pred[3 * j + q];
-        in[pwxi + q][l] = a.w_pred[3 * i + q];
-        in[pwxj + q][l] = a.w_pred[3 * j + q];
-        in[hx + q][l] = a.history[3 * c + q];
-      }
-      in[Ri][l] = a.radius[i];
-      in[Rj][l] = a.radius[j];
-      in[imi][l] = a.inv_mass[i];
-      in[imj][l] = a.inv_mass[j];
-      const PairParams& p = a.params[static_cast<std::size_t>(a.material[i]) * a.materials + a.material[j]];
-      in[Estar][l] = p.Estar;
-      in[Gstar][l] = p.Gstar;
-      in[beta][l] = p.beta;
-      in[mu][l] = p.mu;
-      in[mu_r][l] = p.mu_r;
-      in[sqrt_2E][l] = p.sqrt_2Estar;
-      in[sqrt_8G][l] = p.sqrt_8Gstar;
+      const std::size_t c = pair[l < m ? l : 0], i = a.pair[2 * c], j = a.pair[2 * c + 1];
+      lane_i[l] = static_cast<std::int64_t>(i);
+      lane_j[l] = static_cast<std::int64_t>(j);
+      lane_i3[l] = 3 * lane_i[l];
+      lane_j3[l] = 3 * lane_j[l];
+      lane_k3[l] = static_cast<std::int64_t>(3 * c);
+      lane_p[l] = params_stride * static_cast<std::int64_t>(static_cast<std::size_t>(a.material[i]) * a.materials + a.material[j]);
     }
-    auto load = [&](Field f) { return L::row(in, f); };
-    auto load3 = [&](Field f) { return L::row3(in, f); };
-    const B dt(a.dt), zero(0.0);
-
-    // The contact state (pair_state).
-    const V3 d = L::sub(load3(xj), load3(xi));
+    // The contact state (pair_state); each input is gathered where it is first used.
+    const V3 d = L::sub(L::gather3(a.x, lane_j3), L::gather3(a.x, lane_i3));
     const B dist = xsimd::sqrt(L::dot(d, d));
-    const B Rib = load(Ri), Rjb = load(Rj);
-    const B overlap = Rib + Rjb - dist;
+    const B Ri = L::gather(a.radius, lane_i), Rj = L::gather(a.radius, lane_j);
+    const B overlap = Ri + Rj - dist;
     const V3 n = L::divide(d, dist);
     const B half = B(0.5) * overlap;
-    const B ri = Rib - half, rj = Rjb - half;
-    const V3 rin = L::scale(n, ri), rjn = L::scale(n, rj);
-    const V3 wpi = load3(pwxi), wpj = load3(pwxj);
-    const V3 vrel = L::sub(L::add(load3(vxi), L::cross(load3(wxi), rin)), L::sub(load3(vxj), L::cross(load3(wxj), rjn)));
-    const V3 vrel_d = L::sub(L::add(load3(pvxi), L::cross(wpi, rin)), L::sub(load3(pvxj), L::cross(wpj, rjn)));
+    const V3 rin = L::scale(n, Ri - half), rjn = L::scale(n, Rj - half);
+    const V3 wpi = L::gather3(a.w_pred, lane_i3), wpj = L::gather3(a.w_pred, lane_j3);
+    const V3 vi = L::gather3(a.v, lane_i3), wi = L::gather3(a.w, lane_i3);
+    const V3 vj = L::gather3(a.v, lane_j3), wj = L::gather3(a.w, lane_j3);
+    const V3 vrel = L::sub(L::add(vi, L::cross(wi, rin)), L::sub(vj, L::cross(wj, rjn)));
+    const V3 vpi = L::gather3(a.v_pred, lane_i3), vpj = L::gather3(a.v_pred, lane_j3);
+    const V3 vrel_d = L::sub(L::add(vpi, L::cross(wpi, rin)), L::sub(vpj, L::cross(wpj, rjn)));
     const V3 wrel_d = L::sub(wpi, wpj);
-    const B Rstar = B(1.0) / (B(1.0) / Rib + B(1.0) / Rjb);
-    const B mstar = B(1.0) / (load(imi) + load(imj));
+    const B Rstar = B(1.0) / (B(1.0) / Ri + B(1.0) / Rj);
+    const B inv_mi = L::gather(a.inv_mass, lane_i), inv_mj = L::gather(a.inv_mass, lane_j);
+    const B mstar = B(1.0) / (inv_mi + inv_mj);
 
-    // Hertz normal part.
-    const B contact_radius = xsimd::sqrt(Rstar * overlap);
-    const B fn_elastic = B(4.0 / 3.0) * load(Estar) * contact_radius * overlap;
-    // EDEM damping part.
-    const B damping = B(-2.0 * sqrt_5_6) * load(beta) * xsimd::sqrt(contact_radius * mstar);
-    B fn = fn_elastic + damping * load(sqrt_2E) * L::dot(vrel_d, n);
-    if (a.tensile == TensileDamping::clip) fn = xsimd::select(fn < zero, zero, fn);
-    const B tangential_damping = damping * load(sqrt_8G);
-
-    // Mindlin tangential part with the Coulomb cap on the elastic normal force.
-    const B St = B(8.0) * load(Gstar) * contact_radius;
-    const V3 vt = L::sub(vrel, L::scale(n, L::dot(vrel, n)));
-    const V3 vt_d = L::sub(vrel_d, L::scale(n, L::dot(vrel_d, n)));
-    V3 history = L::into_tangent_plane(load3(hx), n);
-    V3 ft;
-    if constexpr (Spring == TangentialSpring::total_displacement) {
-      history = L::add(history, L::scale(vt, dt));
-      ft = L::sub(L::scale(history, L::negate(St)), L::scale(vt_d, tangential_damping));
-    } else {
-      history = L::sub(history, L::scale(L::scale(vt, St), dt));
-      ft = L::sub(history, L::scale(vt_d, tangential_damping));
-    }
-    const B limit = load(mu) * fn_elastic;
-    const B mag2 = L::dot(ft, ft);
-    const auto slides = !(mag2 <= limit * limit);
-    const V3 capped = L::scale(ft, limit / xsimd::sqrt(mag2));
-    ft = L::select(slides, capped, ft);
-    if constexpr (Spring == TangentialSpring::total_displacement)
-      history = L::select(slides, L::divide(L::negate(capped), St), history);
-    else
-      history = L::select(slides, capped, history);
-
-    // Constant-torque rolling part.
-    const B mu_rb = load(mu_r);
-    const V3 roll = L::sub(wrel_d, L::scale(n, L::dot(wrel_d, n)));
-    const B speed = xsimd::sqrt(L::dot(roll, roll));
-    const auto rolls = (mu_rb > zero) & (fn > zero) & (speed > zero);
-    const V3 rolling = L::select(rolls, L::scale(roll, L::negate(mu_rb) * Rstar * fn / speed), V3{zero, zero, zero});
+    const Law<L> law = hertz_mindlin<L, Spring>(
+        {overlap, n, vrel, vrel_d, wrel_d, Rstar, mstar}, param, L::gather3(a.history, lane_k3), a.dt, a.tensile);
 
     // Force on i and the torques of the tangential force about each centre, plus the rolling moment.
-    L::store3(history, out, oh);
-    L::store3(L::sub(ft, L::scale(n, fn)), out, of);
-    L::store3(L::add(L::cross(rin, ft), rolling), out, oti);
-    L::store3(L::sub(L::cross(rjn, ft), rolling), out, otj);
+    // Rows of out: history, force on i, torque on i, torque on j (three each); written back for the m
+    // touching pairs of the batch only.
+    alignas(64) double out[12][W];
+    auto store3 = [&](const V3& v, std::size_t row) {
+      v.x.store_aligned(out[row]);
+      v.y.store_aligned(out[row + 1]);
+      v.z.store_aligned(out[row + 2]);
+    };
+    store3(law.history, 0);
+    store3(L::sub(law.ft, L::scale(n, law.fn)), 3);
+    store3(L::add(L::cross(rin, law.ft), law.rolling), 6);
+    store3(L::sub(L::cross(rjn, law.ft), law.rolling), 9);
     for (std::size_t l = 0; l < m; ++l) {
       const std::size_t c = pair[l];
       a.touching[c] = 1;
       for (std::size_t q = 0; q < 3; ++q) {
-        a.history[3 * c + q] = out[oh + q][l];
-        a.f[3 * c + q] = out[of + q][l];
-        a.t_i[3 * c + q] = out[oti + q][l];
-        a.t_j[3 * c + q] = out[otj + q][l];
+        a.history[3 * c + q] = out[q][l];
+        a.f[3 * c + q] = out[3 + q][l];
+        a.t_i[3 * c + q] = out[6 + q][l];
+        a.t_j[3 * c + q] = out[9 + q][l];
+      }
+    }
+  }
+}
+
+// The sphere-wall touches: the wall is the limit of a huge, rigid, heavy sphere (wall_state).
+template <class Arch, TangentialSpring Spring>
+void run_walls(const WallTouchArrays& a, std::size_t begin, std::size_t end) {
+  using L = simd::Lanes<Arch>;
+  using B = typename L::B;
+  using V3 = typename L::V3;
+  constexpr std::size_t W = L::W;
+  // Lane indices of one batch, in doubles from each array's start: the particle (per particle and per
+  // vector), the slot (per slot and per vector), the wall (per vector), the pair parameters.
+  alignas(64) std::int64_t lane_i[W], lane_i3[W], lane_s[W], lane_s3[W], lane_w3[W], lane_p[W];
+  constexpr std::int64_t params_stride = sizeof(PairParams) / sizeof(double);
+  auto param = [&](std::size_t byte_offset) {
+    return L::gather(reinterpret_cast<const double*>(a.params) + byte_offset / sizeof(double), lane_p);
+  };
+  for (std::size_t t = begin; t < end; t += W) {
+    // A partial batch repeats its first touch in the spare lanes (discarded).
+    const std::size_t m = end - t < W ? end - t : W;
+    for (std::size_t l = 0; l < W; ++l) {
+      const std::size_t slot = a.slot[t + (l < m ? l : 0)], i = slot / a.walls, w = slot % a.walls;
+      lane_i[l] = static_cast<std::int64_t>(i);
+      lane_i3[l] = 3 * lane_i[l];
+      lane_s[l] = static_cast<std::int64_t>(slot);
+      lane_s3[l] = 3 * lane_s[l];
+      lane_w3[l] = static_cast<std::int64_t>(3 * w);
+      lane_p[l] = params_stride * static_cast<std::int64_t>(static_cast<std::size_t>(a.material[i]) * a.materials +
+                                                            a.wall_material[w]);
+    }
+    // The contact state (wall_state): R* = R, m* = m, lever arm R - overlap/2.
+    const B overlap = L::gather(a.overlap, lane_s);
+    const V3 n = L::gather3(a.normal, lane_s3);
+    const B R = L::gather(a.radius, lane_i);
+    const V3 lever = L::scale(n, R - B(0.5) * overlap);
+    const V3 wall_v = L::gather3(a.wall_velocity, lane_w3);
+    const V3 wp = L::gather3(a.w_pred, lane_i3);
+    const V3 vrel = L::sub(L::add(L::gather3(a.v, lane_i3), L::cross(L::gather3(a.w, lane_i3), lever)), wall_v);
+    const V3 vrel_d = L::sub(L::add(L::gather3(a.v_pred, lane_i3), L::cross(wp, lever)), wall_v);
+    const Law<L> law = hertz_mindlin<L, Spring>({overlap, n, vrel, vrel_d, wp, R, L::gather(a.mass, lane_i)}, param,
+                                                L::gather3(a.history, lane_s3), a.dt, a.tensile);
+
+    // Rows of out: history, force, torque (three each); written back for the m touches only.
+    alignas(64) double out[9][W];
+    auto store3 = [&](const V3& v, std::size_t row) {
+      v.x.store_aligned(out[row]);
+      v.y.store_aligned(out[row + 1]);
+      v.z.store_aligned(out[row + 2]);
+    };
+    store3(law.history, 0);
+    store3(L::sub(law.ft, L::scale(n, law.fn)), 3);
+    store3(L::add(L::cross(lever, law.ft), law.rolling), 6);
+    for (std::size_t l = 0; l < m; ++l) {
+      const std::size_t slot = static_cast<std::size_t>(lane_s[l]);
+      for (std::size_t q = 0; q < 3; ++q) {
+        a.history[3 * slot + q] = out[q][l];
+        a.f[3 * slot + q] = out[3 + q][l];
+        a.t[3 * slot + q] = out[6 + q][l];
       }
     }
   }

@@ -7,6 +7,9 @@
 #include <xsimd/xsimd.hpp>
 
 #include <cstddef>
+#include <cstdint>
+#include <type_traits>
+#include <utility>
 
 namespace dem::simd {
 
@@ -33,6 +36,24 @@ struct Lanes {
   // turns -(+0) into +0 instead of -0).
   static B negate(const B& x) { return x ^ B(-0.0); }
   static V3 negate(const V3& a) { return {negate(a.x), negate(a.y), negate(a.z)}; }
+  // base[index[l]] in lane l, built from scalar loads (on the processors measured, faster than the
+  // gather instructions: docs/benchmarks.md, SIMD contact kernels).
+  static B gather(const double* base, const std::int64_t* index) {
+    return gather(base, index, std::make_index_sequence<W>());
+  }
+  static V3 gather3(const double* base, const std::int64_t* index) {
+    return {gather(base, index), gather(base + 1, index), gather(base + 2, index)};
+  }
+  template <std::size_t... l>
+  static B gather(const double* base, const std::int64_t* index, std::index_sequence<l...>) {
+    // _mm*_set_pd takes the highest lane first.
+    if constexpr (std::is_same_v<Arch, xsimd::avx512f>)
+      return _mm512_set_pd(base[index[W - 1 - l]]...);
+    else if constexpr (std::is_same_v<Arch, xsimd::avx2>)
+      return _mm256_set_pd(base[index[W - 1 - l]]...);
+    else
+      return _mm_set_pd(base[index[W - 1 - l]]...);
+  }
   // into_tangent_plane (core/vec.hpp): v projected on the plane normal to n, its length kept.
   static V3 into_tangent_plane(const V3& v, const V3& n) {
     const B len2 = dot(v, v);
@@ -41,17 +62,6 @@ struct Lanes {
     const V3 kept = scale(p, xsimd::sqrt(len2 / plen2));
     const V3 zero{B(0.0), B(0.0), B(0.0)};
     return select(len2 == B(0.0), v, select(plen2 == B(0.0), zero, kept));
-  }
-  // Loads of W lanes from rows of a gathered block (row f holds one scalar of every lane).
-  template <std::size_t Rows>
-  static B row(const double (&in)[Rows][W], std::size_t f) { return B::load_aligned(in[f]); }
-  template <std::size_t Rows>
-  static V3 row3(const double (&in)[Rows][W], std::size_t f) { return {row(in, f), row(in, f + 1), row(in, f + 2)}; }
-  template <std::size_t Rows>
-  static void store3(const V3& v, double (&out)[Rows][W], std::size_t f) {
-    v.x.store_aligned(out[f]);
-    v.y.store_aligned(out[f + 1]);
-    v.z.store_aligned(out[f + 2]);
   }
 };
 

@@ -1,8 +1,8 @@
 #pragma once
-// The sphere-sphere contact pass with any contact law, pair by pair: the contact state (geometry and
-// relative velocities, n from i to j, common contact point), the law, the torques. The Hertz-Mindlin
-// laws run the same pass on SIMD batches with the same bits (contact/contact_kernel.hpp); this one
-// serves every other law and is the kernels' reference in the verification tests.
+// The contact passes with any contact law, contact by contact, sphere-sphere and sphere-wall: the
+// contact state (geometry and relative velocities), the law, the torques. The Hertz-Mindlin laws run
+// the same passes on SIMD batches with the same bits (contact/contact_kernel.hpp); these serve every
+// other law and are the kernels' reference in the verification tests.
 #include "contact/contact_kernel.hpp"
 #include "contact/contact_law.hpp"
 
@@ -30,6 +30,23 @@ struct SphereView {
   return s;
 }
 
+// A sphere touching a wall: the wall is the limit of a huge, rigid, heavy sphere, so R* = R, m* = m and
+// the lever arm is R - overlap/2 as between spheres; walls translate only (n towards the wall).
+[[gnu::always_inline]] inline ContactState wall_state(const SphereView& i, double mass, double overlap, const Vec3& n,
+                                                      const Vec3& wall_velocity, double dt) {
+  const double lever = i.radius - 0.5 * overlap;
+  ContactState s;
+  s.overlap = overlap;
+  s.n = n;
+  s.vrel = i.v + i.w.cross(lever * n) - wall_velocity;
+  s.vrel_damping = i.vp + i.wp.cross(lever * n) - wall_velocity;
+  s.wrel_damping = i.wp;
+  s.Rstar = i.radius;
+  s.mstar = mass;
+  s.dt = dt;
+  return s;
+}
+
 // Whether two spheres at xi, xj with radii ri, rj are in contact: not at least their reach apart.
 [[gnu::always_inline]] inline bool spheres_touch(const Vec3& xi, const Vec3& xj, double ri, double rj) {
   const double reach = ri + rj;
@@ -45,6 +62,9 @@ inline void store3(double* a, std::size_t k, const Vec3& v) {
 
 inline SphereView sphere_view(const PairArrays& a, std::size_t i) {
   return {load3(a.x, i), load3(a.v, i), load3(a.w, i), load3(a.v_pred, i), load3(a.w_pred, i), a.radius[i], a.inv_mass[i]};
+}
+inline SphereView sphere_view(const WallTouchArrays& a, std::size_t i) {  // no position or inverse mass
+  return {Vec3::Zero(), load3(a.v, i), load3(a.w, i), load3(a.v_pred, i), load3(a.w_pred, i), a.radius[i], 0.0};
 }
 
 // One step of the pairs [begin, end): pairs apart are cleared, touching ones evaluated with the law.
@@ -68,6 +88,22 @@ void scalar_contact_pass(const Law& law, const PairArrays& a, std::size_t begin,
     store3(a.f, k, c.on_i(s.n));
     store3(a.t_i, k, ((a.radius[i] - half) * s.n).cross(c.tangential) + c.rolling);
     store3(a.t_j, k, ((a.radius[j] - half) * s.n).cross(c.tangential) - c.rolling);
+  }
+}
+
+// One step of the sphere-wall touches [begin, end) with the law.
+template <class Law>
+void scalar_wall_pass(const Law& law, const WallTouchArrays& a, std::size_t begin, std::size_t end) {
+  for (std::size_t t = begin; t < end; ++t) {
+    const std::size_t slot = a.slot[t], i = slot / a.walls, w = slot % a.walls;
+    const Vec3 n = load3(a.normal, slot);
+    const ContactState s = wall_state(sphere_view(a, i), a.mass[i], a.overlap[slot], n, load3(a.wall_velocity, w), a.dt);
+    ContactHistory h{load3(a.history, slot)};
+    const ContactForce c =
+        law.evaluate(a.params[static_cast<std::size_t>(a.material[i]) * a.materials + a.wall_material[w]], s, h);
+    store3(a.history, slot, h.tangential);
+    store3(a.f, slot, c.on_i(n));
+    store3(a.t, slot, ((a.radius[i] - 0.5 * s.overlap) * n).cross(c.tangential) + c.rolling);
   }
 }
 

@@ -152,10 +152,14 @@ void System::sphere_contacts(const Law& law) {
 
 template <class Law>
 void System::wall_contacts(const Law& law) {
+  // The geometry, particle by particle: which candidate walls touch (merged where two primitives see
+  // one contact); the slots of the others are cleared.
   const std::size_t nw = walls.size();
-  const double dt = settings.dt;
-  const double merge_cos = std::cos(settings.wall_merge_angle_deg * pi / 180.0);
   Particles& p = particles;
+  wall_overlap_.resize(p.size() * nw);  // scratch of this pass (a loaded state brings the rest)
+  wall_n_.resize(p.size() * nw);
+  wall_t_.resize(p.size() * nw);
+  const double merge_cos = std::cos(settings.wall_merge_angle_deg * pi / 180.0);
 #pragma omp parallel for schedule(static) if (parallel_worthwhile(p.size()))
   for (std::size_t i = 0; i < p.size(); ++i) {
     std::array<WallTouch, max_walls> touches;
@@ -185,26 +189,56 @@ void System::wall_contacts(const Law& law) {
         wall_f_[slot] = Vec3::Zero();
         continue;
       }
-      const WallTouch& t = touches[w];
-      // The wall is the limit of a huge, rigid, heavy sphere: R* = R, m* = m, same lever arm R - overlap/2.
-      const double lever = p.radius[i] - 0.5 * t.overlap;
-      ContactState s;
-      s.overlap = t.overlap;
-      s.n = t.n;
-      s.vrel = p.v[i] + p.w[i].cross(lever * t.n) - walls[w].velocity;
-      s.vrel_damping = v_pred_[i] + w_pred_[i].cross(lever * t.n) - walls[w].velocity;
-      s.wrel_damping = w_pred_[i];  // walls translate only
-      s.Rstar = p.radius[i];
-      s.mstar = p.mass[i];
-      s.dt = dt;
-      const ContactForce c = law.evaluate(materials.wall_pair(p.material[i], walls[w].material), s, wall_history_[slot]);
-      const Vec3 f = c.on_i(t.n);
       wall_touching_[slot] = 1;
-      wall_f_[slot] = f;
-      p.f[i] += f;
-      p.t[i] += (lever * t.n).cross(c.tangential) + c.rolling;
+      wall_overlap_[slot] = touches[w].overlap;
+      wall_n_[slot] = touches[w].n;
     }
   }
+
+  // The law on the touches: the Hertz-Mindlin laws on SIMD batches (contact/contact_kernel.hpp), any
+  // other law touch by touch; the same bits either way, on any thread count.
+  wall_touches_.clear();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t e = wall_cand_start_[i]; e < wall_cand_start_[i + 1]; ++e)
+      if (wall_touching_[i * nw + wall_cand_[e]]) wall_touches_.push_back(static_cast<std::uint32_t>(i * nw + wall_cand_[e]));
+  wall_velocity_.resize(nw);
+  wall_material_.resize(nw);
+  for (std::size_t w = 0; w < nw; ++w) {
+    wall_velocity_[w] = walls[w].velocity;
+    wall_material_[w] = walls[w].material;
+  }
+  auto flat = [](auto& v) { return reinterpret_cast<decltype(v.data()->data())>(v.data()); };
+  const WallTouchArrays a{wall_touches_.data(), nw, wall_overlap_.data(), flat(wall_n_), flat(p.v), flat(p.w),
+                          flat(v_pred_), flat(w_pred_), p.radius.data(), p.mass.data(), p.material.data(),
+                          flat(wall_velocity_), wall_material_.data(), materials.wall_pair_table(),
+                          static_cast<std::size_t>(materials.size()), reinterpret_cast<double*>(wall_history_.data()),
+                          flat(wall_f_), flat(wall_t_), settings.dt, law.tensile};
+  const std::size_t nt = wall_touches_.size();
+  auto pass = [&](std::size_t begin, std::size_t end) {
+    if constexpr (std::is_same_v<Law, HertzMindlinEDEM> || std::is_same_v<Law, HertzMindlinIncremental>)
+      default_contact_kernel(Law::spring).walls(a, begin, end);
+    else
+      scalar_wall_pass(law, a, begin, end);
+  };
+  if (parallel_worthwhile(nt)) {
+#pragma omp parallel
+    {
+      const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(omp_get_num_threads());
+      pass(nt * t / T, nt * (t + 1) / T);
+    }
+  } else {
+    pass(0, nt);
+  }
+
+  // Each particle adds its touches' loads in candidate order.
+#pragma omp parallel for schedule(static) if (parallel_worthwhile(p.size()))
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t e = wall_cand_start_[i]; e < wall_cand_start_[i + 1]; ++e) {
+      const std::size_t slot = i * nw + wall_cand_[e];
+      if (!wall_touching_[slot]) continue;
+      p.f[i] += wall_f_[slot];
+      p.t[i] += wall_t_[slot];
+    }
 }
 
 void System::evaluate_forces() {

@@ -62,6 +62,7 @@ class MaterialTable {
   const PairParams& pair(int a, int b) const { return pairs_[a * n_ + b]; }
   const PairParams* pair_table() const { return pairs_.data(); }  // pair(a, b) at a * size() + b
   const PairParams& wall_pair(int particle_mat, int wall_mat) const { return wall_pairs_[particle_mat * n_ + wall_mat]; }
+  const PairParams* wall_pair_table() const { return wall_pairs_.data(); }  // wall_pair(a, b) at a * size() + b
   const PairMaterial& pair_material(int a, int b) const { return pair_materials_[a * n_ + b]; }
 
  private:

@@ -1,8 +1,8 @@
 // The SIMD contact kernels (model/contact/contact_kernel.hpp) against the scalar pass of the other laws
-// (integrate/contact_pass.hpp: the contact state, the registered law's own evaluate, the torques). Every kernel
-// this processor runs, for both Hertz-Mindlin laws and both tensile-damping options, must give the
-// scalar pass's bits for the history, the force, both torques and the touching flags, however the pairs
-// are split into blocks. It kills a reordered or fused operation (a different rounding), a branch of
+// (integrate/contact_pass.hpp: the contact state, the registered law's own evaluate, the torques), between
+// spheres and at walls. Every kernel this processor runs, for both Hertz-Mindlin laws and both
+// tensile-damping options, must give the scalar passes' bits for the history, the force, the torques and
+// the touching flags, however the contacts are split into blocks. It kills a reordered or fused operation (a different rounding), a branch of
 // the law turned into the wrong select (sliding, tensile clip, rolling on or off), a lane that reads or
 // writes another pair's data, a partial batch, and a contact that ends without clearing its slots.
 #include <catch2/catch.hpp>
@@ -131,6 +131,70 @@ Seen seen_by(const Law& law, Case& c, double dt) {
   return seen;
 }
 
+// Sphere-wall touches of the same spheres: 1501 touches (not a multiple of any batch width) with three
+// walls of two materials, two of them moving, overlaps up to 2 % of the radius, normals at random, the
+// same range of histories; the slots of a particle's touches are in increasing order, as the system
+// lists them.
+struct WallCase {
+  std::vector<std::uint32_t> slot;
+  std::vector<double> overlap;
+  std::vector<Vec3> normal, history, f, t, wall_velocity;
+  std::vector<int> wall_material;
+  std::vector<double> mass;
+};
+constexpr std::size_t case_walls = 3;
+WallCase make_wall_case(const Case& c, dem::TangentialSpring spring) {
+  WallCase wc;
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), one(0.0, 1.0);
+  const std::size_t n = c.radius.size(), slots = n * case_walls;
+  wc.overlap.assign(slots, 0.0);
+  wc.normal.assign(slots, Vec3::Zero());
+  wc.history.assign(slots, Vec3::Zero());
+  wc.f.assign(slots, Vec3::Zero());
+  wc.t.assign(slots, Vec3::Zero());
+  wc.wall_velocity = {Vec3::Zero(), Vec3(0.0, 0.0, -1e-3), Vec3(8.3e-4, 0.0, 0.0)};
+  wc.wall_material = {0, 1, 0};
+  for (std::size_t i = 0; i < n; ++i) wc.mass.push_back(1.0 / c.inv_mass[i]);
+  const double scale = spring == dem::TangentialSpring::total_displacement ? 2e-5 : 2e-5 * 5e4;
+  for (std::size_t k = 0; wc.slot.size() < 1501; ++k) {
+    const std::size_t slot = k % slots;  // in order, skipping about a third of them
+    if (one(rng) < 0.35) continue;
+    const std::size_t i = slot / case_walls;
+    wc.slot.push_back(static_cast<std::uint32_t>(slot));
+    wc.overlap[slot] = (k % 19 == 7 ? 1e-6 : 0.02) * one(rng) * c.radius[i];
+    wc.normal[slot] = Vec3(u(rng), u(rng), u(rng)).normalized();
+    if (k % 5 != 1) wc.history[slot] = dem::into_tangent_plane(scale * one(rng) * Vec3(u(rng), u(rng), u(rng)), wc.normal[slot]);
+    if (k % 17 == 8) wc.history[slot] = scale * wc.normal[slot];
+  }
+  return wc;
+}
+dem::WallTouchArrays wall_arrays(Case& c, WallCase& wc, double dt, dem::TensileDamping tensile) {
+  auto flat = [](auto& v) { return reinterpret_cast<decltype(v.data()->data())>(v.data()); };
+  return {wc.slot.data(), case_walls, wc.overlap.data(), flat(wc.normal), flat(c.v), flat(c.w), flat(c.vp), flat(c.wp),
+          c.radius.data(), wc.mass.data(), c.material.data(), flat(wc.wall_velocity), wc.wall_material.data(),
+          c.materials.wall_pair_table(), static_cast<std::size_t>(c.materials.size()), flat(wc.history), flat(wc.f),
+          flat(wc.t), dt, tensile};
+}
+template <class Law>
+Seen wall_seen_by(const Law& law, Case& c, WallCase& wc, double dt) {
+  const dem::WallTouchArrays a = wall_arrays(c, wc, dt, law.tensile);
+  Seen seen;
+  for (std::uint32_t slot : wc.slot) {
+    const std::size_t i = slot / case_walls, w = slot % case_walls;
+    const dem::ContactState s =
+        dem::wall_state(dem::sphere_view(a, i), wc.mass[i], wc.overlap[slot], wc.normal[slot], wc.wall_velocity[w], dt);
+    const dem::PairParams& p = c.materials.wall_pair(c.material[i], wc.wall_material[w]);
+    dem::ContactHistory h{wc.history[slot]};
+    const dem::ContactForce f = law.evaluate(p, s, h);
+    ++seen.touching;
+    seen.tensile += f.normal <= 0.0;
+    seen.rolling += f.rolling.squaredNorm() > 0.0;
+    seen.sliding += f.tangential.norm() >= (1.0 - 1e-9) * p.mu * dem::HertzNormal::terms(p, s).fn_elastic;
+  }
+  return seen;
+}
+
 template <class T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
@@ -175,6 +239,35 @@ void check_law() {
           CHECK(same_bits(run.ti, want.ti));
           CHECK(same_bits(run.tj, want.tj));
           CHECK(same_bits(run.touching, want.touching));
+        }
+      }
+
+    // The same at walls.
+    Case particles = start;
+    const WallCase wall_start = make_wall_case(particles, Law::spring);
+    WallCase wall_ref = wall_start;
+    const Seen at_walls = wall_seen_by(law, particles, wall_ref, dt);
+    INFO("at walls: " << at_walls.touching << " touches, " << at_walls.tensile << " with Fn <= 0, " << at_walls.rolling
+                      << " rolling, " << at_walls.sliding << " sliding");
+    REQUIRE(at_walls.tensile > 10);
+    REQUIRE(at_walls.rolling > 100);
+    REQUIRE(at_walls.sliding > 100);
+    REQUIRE(at_walls.touching - at_walls.sliding > 100);
+    const std::size_t nt = wall_ref.slot.size();
+    dem::scalar_wall_pass(law, wall_arrays(particles, wall_ref, dt, tensile), 0, nt);
+    const WallCase wall_after_one = wall_ref;
+    dem::scalar_wall_pass(law, wall_arrays(particles, wall_ref, dt, tensile), 0, nt);
+    for (const dem::ContactKernel& kernel : kernels)
+      for (std::size_t blocks : {1, 2, 3}) {
+        INFO("kernel " << kernel.name << " at walls, the touches in " << blocks << " block(s)");
+        WallCase run = wall_start;
+        for (int pass = 0; pass < 2; ++pass) {
+          const dem::WallTouchArrays a = wall_arrays(particles, run, dt, tensile);
+          for (std::size_t b = 0; b < blocks; ++b) kernel.walls(a, nt * b / blocks, nt * (b + 1) / blocks);
+          const WallCase& want = pass == 0 ? wall_after_one : wall_ref;
+          CHECK(same_bits(run.history, want.history));
+          CHECK(same_bits(run.f, want.f));
+          CHECK(same_bits(run.t, want.t));
         }
       }
   }
