@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Only the SIMD bond kernels use instructions beyond x86-64's baseline (model/CMakeLists.txt).
+"""Only the SIMD kernels use instructions beyond x86-64's baseline (model/CMakeLists.txt).
 
-Each model/bonds/bond_kernel_<arch>.cpp is compiled with its own instruction-set flag and runs only when
-the processor has it. Any other code of a linked binary that came out with AVX (VEX- or EVEX-encoded
+Each model/bonds/bond_kernel_<arch>.cpp and model/contact/contact_kernel_<arch>.cpp is compiled with its
+own instruction-set flag and runs only when the processor has it. Any other code of a linked binary that came out with AVX (VEX- or EVEX-encoded
 instructions, ymm/zmm/mask registers) -- an inline function the linker took from a kernel's object, say --
 would crash on a processor without it. Usage: check_kernel_isolation.py BINARY...; disassembles each
 (objdump) and exits 1 naming every other function that has such instructions, or if a kernel is missing.
@@ -11,7 +11,11 @@ import re
 import subprocess
 import sys
 
-KERNELS = ("void dem::bond_simd::run<xsimd::avx2>(", "void dem::bond_simd::run<xsimd::avx512f>(")  # objdump -C names
+KERNELS = ("void dem::bond_simd::run<xsimd::avx2>(", "void dem::bond_simd::run<xsimd::avx512f>(",
+           "void dem::contact_simd::run<xsimd::avx2, (dem::TangentialSpring)0>(",
+           "void dem::contact_simd::run<xsimd::avx512f, (dem::TangentialSpring)0>(",
+           "void dem::contact_simd::run_walls<xsimd::avx2, (dem::TangentialSpring)0>(",
+           "void dem::contact_simd::run_walls<xsimd::avx512f, (dem::TangentialSpring)0>(")  # objdump -C names
 # A function instantiated for a wide architecture (its name carries it, e.g. Lanes<xsimd::avx2>::dot, kept
 # out of line by an unoptimised build) is reached only from that architecture's kernel.
 FOR_WIDE_ARCH = re.compile(r"xsimd::(avx2|avx512f)\b")

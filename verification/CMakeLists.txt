@@ -76,7 +76,7 @@ set_target_properties(example_law PROPERTIES PREFIX "lib")
 add_test(NAME plugin.example_law COMMAND $<TARGET_FILE:shearbox> verify --plugin $<TARGET_FILE:example_law>)
 set_tests_properties(plugin.example_law PROPERTIES LABELS "verification;fast")
 
-# The SIMD bond kernels, each compiled for its own instruction set, are the only code of the binaries
+# The SIMD bond and contact kernels, each compiled for its own instruction set, are the only code of the binaries
 # that uses instructions beyond x86-64's baseline (scripts/check_kernel_isolation.py, model/CMakeLists.txt).
 add_test(NAME kernels.isolated
          COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_kernel_isolation.py

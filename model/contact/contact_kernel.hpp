@@ -33,11 +33,13 @@ struct PairArrays {
 };
 
 // Raw views of one step's sphere-wall touches (the system finds them: walls/walls.hpp, touch), the
-// particles, the wall pair table and the pass's output. Per slot = particle * walls + wall.
+// particles, the wall pair table and the pass's output. Touch t is kept at two places: slot[t] =
+// particle * walls + wall (the contact's history and force, kept between steps) and entry[t] (this
+// step's geometry and torque, in a compact scratch list).
 struct WallTouchArrays {
-  const std::uint32_t* slot;  // touch t is at slot[t]
+  const std::uint32_t *slot, *entry;
   std::size_t walls;
-  const double *overlap, *normal;  // per slot: the touch's overlap and unit normal towards the wall
+  const double *overlap, *normal;  // per entry: the touch's overlap and unit normal towards the wall
   const double *v, *w, *v_pred, *w_pred, *radius, *mass;  // particles
   const int* material;
   const double* wall_velocity;  // per wall
@@ -45,7 +47,8 @@ struct WallTouchArrays {
   const PairParams* params;  // wall_pair(a, b) at a * materials + b: particle material a, wall material b
   std::size_t materials;
   double* history;  // per slot: ContactHistory::tangential (advanced in place)
-  double *f, *t;    // per slot: force and torque on the particle
+  double* f;        // per slot: force on the particle
+  double* t;        // per entry: torque on the particle
   double dt;
   TensileDamping tensile;
 };

@@ -188,8 +188,9 @@ void run_walls(const WallTouchArrays& a, std::size_t begin, std::size_t end) {
   using V3 = typename L::V3;
   constexpr std::size_t W = L::W;
   // Lane indices of one batch, in doubles from each array's start: the particle (per particle and per
-  // vector), the slot (per slot and per vector), the wall (per vector), the pair parameters.
-  alignas(64) std::int64_t lane_i[W], lane_i3[W], lane_s[W], lane_s3[W], lane_w3[W], lane_p[W];
+  // vector), the slot (per vector), the entry (per entry and per vector), the wall (per vector), the pair
+  // parameters.
+  alignas(64) std::int64_t lane_i[W], lane_i3[W], lane_s3[W], lane_e[W], lane_e3[W], lane_w3[W], lane_p[W];
   constexpr std::int64_t params_stride = sizeof(PairParams) / sizeof(double);
   auto param = [&](std::size_t byte_offset) {
     return L::gather(reinterpret_cast<const double*>(a.params) + byte_offset / sizeof(double), lane_p);
@@ -198,18 +199,19 @@ void run_walls(const WallTouchArrays& a, std::size_t begin, std::size_t end) {
     // A partial batch repeats its first touch in the spare lanes (discarded).
     const std::size_t m = end - t < W ? end - t : W;
     for (std::size_t l = 0; l < W; ++l) {
-      const std::size_t slot = a.slot[t + (l < m ? l : 0)], i = slot / a.walls, w = slot % a.walls;
+      const std::size_t touch = t + (l < m ? l : 0), slot = a.slot[touch], i = slot / a.walls, w = slot % a.walls;
       lane_i[l] = static_cast<std::int64_t>(i);
       lane_i3[l] = 3 * lane_i[l];
-      lane_s[l] = static_cast<std::int64_t>(slot);
-      lane_s3[l] = 3 * lane_s[l];
+      lane_s3[l] = static_cast<std::int64_t>(3 * slot);
+      lane_e[l] = static_cast<std::int64_t>(a.entry[touch]);
+      lane_e3[l] = 3 * lane_e[l];
       lane_w3[l] = static_cast<std::int64_t>(3 * w);
       lane_p[l] = params_stride * static_cast<std::int64_t>(static_cast<std::size_t>(a.material[i]) * a.materials +
                                                             a.wall_material[w]);
     }
     // The contact state (wall_state): R* = R, m* = m, lever arm R - overlap/2.
-    const B overlap = L::gather(a.overlap, lane_s);
-    const V3 n = L::gather3(a.normal, lane_s3);
+    const B overlap = L::gather(a.overlap, lane_e);
+    const V3 n = L::gather3(a.normal, lane_e3);
     const B R = L::gather(a.radius, lane_i);
     const V3 lever = L::scale(n, R - B(0.5) * overlap);
     const V3 wall_v = L::gather3(a.wall_velocity, lane_w3);
@@ -230,11 +232,11 @@ void run_walls(const WallTouchArrays& a, std::size_t begin, std::size_t end) {
     store3(L::sub(law.ft, L::scale(n, law.fn)), 3);
     store3(L::add(L::cross(lever, law.ft), law.rolling), 6);
     for (std::size_t l = 0; l < m; ++l) {
-      const std::size_t slot = static_cast<std::size_t>(lane_s[l]);
+      const std::size_t s3 = static_cast<std::size_t>(lane_s3[l]), e3 = static_cast<std::size_t>(lane_e3[l]);
       for (std::size_t q = 0; q < 3; ++q) {
-        a.history[3 * slot + q] = out[q][l];
-        a.f[3 * slot + q] = out[3 + q][l];
-        a.t[3 * slot + q] = out[6 + q][l];
+        a.history[s3 + q] = out[q][l];
+        a.f[s3 + q] = out[3 + q][l];
+        a.t[e3 + q] = out[6 + q][l];
       }
     }
   }

@@ -95,15 +95,15 @@ void scalar_contact_pass(const Law& law, const PairArrays& a, std::size_t begin,
 template <class Law>
 void scalar_wall_pass(const Law& law, const WallTouchArrays& a, std::size_t begin, std::size_t end) {
   for (std::size_t t = begin; t < end; ++t) {
-    const std::size_t slot = a.slot[t], i = slot / a.walls, w = slot % a.walls;
-    const Vec3 n = load3(a.normal, slot);
-    const ContactState s = wall_state(sphere_view(a, i), a.mass[i], a.overlap[slot], n, load3(a.wall_velocity, w), a.dt);
+    const std::size_t slot = a.slot[t], entry = a.entry[t], i = slot / a.walls, w = slot % a.walls;
+    const Vec3 n = load3(a.normal, entry);
+    const ContactState s = wall_state(sphere_view(a, i), a.mass[i], a.overlap[entry], n, load3(a.wall_velocity, w), a.dt);
     ContactHistory h{load3(a.history, slot)};
     const ContactForce c =
         law.evaluate(a.params[static_cast<std::size_t>(a.material[i]) * a.materials + a.wall_material[w]], s, h);
     store3(a.history, slot, h.tangential);
     store3(a.f, slot, c.on_i(n));
-    store3(a.t, slot, ((a.radius[i] - 0.5 * s.overlap) * n).cross(c.tangential) + c.rolling);
+    store3(a.t, entry, ((a.radius[i] - 0.5 * s.overlap) * n).cross(c.tangential) + c.rolling);
   }
 }
 

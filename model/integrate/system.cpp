@@ -156,9 +156,9 @@ void System::wall_contacts(const Law& law) {
   // one contact); the slots of the others are cleared.
   const std::size_t nw = walls.size();
   Particles& p = particles;
-  wall_overlap_.resize(p.size() * nw);  // scratch of this pass (a loaded state brings the rest)
-  wall_n_.resize(p.size() * nw);
-  wall_t_.resize(p.size() * nw);
+  wall_overlap_.resize(wall_cand_.size());  // scratch of this pass, per candidate entry
+  wall_n_.resize(wall_cand_.size());
+  wall_t_.resize(wall_cand_.size());
   const double merge_cos = std::cos(settings.wall_merge_angle_deg * pi / 180.0);
 #pragma omp parallel for schedule(static) if (parallel_worthwhile(p.size()))
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -190,17 +190,21 @@ void System::wall_contacts(const Law& law) {
         continue;
       }
       wall_touching_[slot] = 1;
-      wall_overlap_[slot] = touches[w].overlap;
-      wall_n_[slot] = touches[w].n;
+      wall_overlap_[e] = touches[w].overlap;
+      wall_n_[e] = touches[w].n;
     }
   }
 
   // The law on the touches: the Hertz-Mindlin laws on SIMD batches (contact/contact_kernel.hpp), any
   // other law touch by touch; the same bits either way, on any thread count.
-  wall_touches_.clear();
+  wall_touch_slot_.clear();
+  wall_touch_entry_.clear();
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::uint32_t e = wall_cand_start_[i]; e < wall_cand_start_[i + 1]; ++e)
-      if (wall_touching_[i * nw + wall_cand_[e]]) wall_touches_.push_back(static_cast<std::uint32_t>(i * nw + wall_cand_[e]));
+      if (wall_touching_[i * nw + wall_cand_[e]]) {
+        wall_touch_slot_.push_back(static_cast<std::uint32_t>(i * nw + wall_cand_[e]));
+        wall_touch_entry_.push_back(e);
+      }
   wall_velocity_.resize(nw);
   wall_material_.resize(nw);
   for (std::size_t w = 0; w < nw; ++w) {
@@ -208,12 +212,12 @@ void System::wall_contacts(const Law& law) {
     wall_material_[w] = walls[w].material;
   }
   auto flat = [](auto& v) { return reinterpret_cast<decltype(v.data()->data())>(v.data()); };
-  const WallTouchArrays a{wall_touches_.data(), nw, wall_overlap_.data(), flat(wall_n_), flat(p.v), flat(p.w),
+  const WallTouchArrays a{wall_touch_slot_.data(), wall_touch_entry_.data(), nw, wall_overlap_.data(), flat(wall_n_), flat(p.v), flat(p.w),
                           flat(v_pred_), flat(w_pred_), p.radius.data(), p.mass.data(), p.material.data(),
                           flat(wall_velocity_), wall_material_.data(), materials.wall_pair_table(),
                           static_cast<std::size_t>(materials.size()), reinterpret_cast<double*>(wall_history_.data()),
                           flat(wall_f_), flat(wall_t_), settings.dt, law.tensile};
-  const std::size_t nt = wall_touches_.size();
+  const std::size_t nt = wall_touch_slot_.size();
   auto pass = [&](std::size_t begin, std::size_t end) {
     if constexpr (std::is_same_v<Law, HertzMindlinEDEM> || std::is_same_v<Law, HertzMindlinIncremental>)
       default_contact_kernel(Law::spring).walls(a, begin, end);
@@ -237,7 +241,7 @@ void System::wall_contacts(const Law& law) {
       const std::size_t slot = i * nw + wall_cand_[e];
       if (!wall_touching_[slot]) continue;
       p.f[i] += wall_f_[slot];
-      p.t[i] += wall_t_[slot];
+      p.t[i] += wall_t_[e];
     }
 }
 

@@ -132,11 +132,12 @@ class System {
   std::vector<ContactHistory> wall_history_;  // [particle * n_walls + wall]
   std::vector<Vec3> wall_f_;
   std::vector<std::uint8_t> wall_touching_;
-  // Scratch of the wall pass: overlap and normal per slot, the torque on the particle per slot, the
-  // touching slots in particle and candidate order, the walls' velocities and materials.
+  // Scratch of the wall pass: overlap, normal and the torque on the particle per candidate entry (of
+  // wall_cand_), the touches' slots and entries in particle and candidate order, the walls' velocities
+  // and materials.
   std::vector<double> wall_overlap_;
   std::vector<Vec3> wall_n_, wall_t_;
-  std::vector<std::uint32_t> wall_touches_;
+  std::vector<std::uint32_t> wall_touch_slot_, wall_touch_entry_;
   std::vector<Vec3> wall_velocity_;
   std::vector<int> wall_material_;
   BondOutput bond_out_;

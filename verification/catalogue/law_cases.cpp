@@ -6,6 +6,7 @@
 #include <string>
 
 #include "catalogue/catalogue.hpp"
+#include "contact/registry.hpp"
 #include "materials/materials.hpp"
 
 namespace dem::verification {
@@ -176,6 +177,71 @@ std::vector<CaseResult> stored_energy(const AnyLaw& law) {
                     (total - normal_energy) / tangential_work, 1e-9)};
 }
 
+// What a law takes from each field of the contact state (contact_law.hpp, ContactState), evaluated directly
+// with fields set apart, against the catalogue's own closed forms (docs/theory.md, the contact model):
+// the damping from the predicted end-of-step velocity vrel_damping and not from the half-step vrel that
+// moves the spring; a separating contact whose damping outweighs the elastic force keeps its tensile total
+// normal force unless the law is told to clip it; the rolling moment from the relative spin without its
+// twisting part along n.
+std::vector<CaseResult> contact_state(const AnyLaw& law) {
+  std::vector<CaseResult> out;
+  auto evaluate = [](Contact& c, const AnyLaw& l) {
+    return std::visit([&](const auto& x) { return x.evaluate(c.p, c.s, c.h); }, l);
+  };
+  const double beta = damping_ratio(0.5);
+  {  // vrel = 0 (the spring does not move), vrel_damping approaching along n and sliding along x
+    Contact c;
+    c.p.beta = beta;
+    c.s.overlap = 1.0e-5;
+    c.s.vrel = Vec3::Zero();
+    const double vn = 0.05, vt = 0.02;
+    c.s.vrel_damping = Vec3(vt, 0, 0) + vn * c.s.n;
+    const ContactForce f = evaluate(c, law);
+    const double a = std::sqrt(c.s.Rstar * c.s.overlap);
+    const double fn_elastic = 4.0 / 3.0 * c.p.Estar * a * c.s.overlap;
+    const double Sn = 2.0 * c.p.Estar * a, St = 8.0 * c.p.Gstar * a;
+    out.push_back(check_rel("contact_state/normal_damping_from_predicted_velocity",
+                            "Fn [N] = Fn_elastic - 2 sqrt(5/6) beta sqrt(Sn m*) vn_damping", 
+                            fn_elastic - 2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(Sn * c.s.mstar) * vn, f.normal, 1e-12));
+    out.push_back(check_rel("contact_state/tangential_damping_from_predicted_velocity",
+                            "Ft_x [N] = 2 sqrt(5/6) beta sqrt(St m*) vt_damping (no spring: vrel = 0)",
+                            2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(St * c.s.mstar) * vt, f.tangential.x(), 1e-12));
+  }
+  {  // a barely touching contact separating fast: the damping outweighs the elastic force
+    const double vn = -0.5;
+    for (TensileDamping option : {TensileDamping::keep, TensileDamping::clip}) {
+      Contact c;
+      c.p.beta = beta;
+      c.s.overlap = 1.0e-8;
+      c.s.vrel = c.s.vrel_damping = vn * c.s.n;
+      const ContactForce f = evaluate(c, with_tensile(law, option));
+      const double a = std::sqrt(c.s.Rstar * c.s.overlap);
+      const double total = 4.0 / 3.0 * c.p.Estar * a * c.s.overlap -
+                           2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(2.0 * c.p.Estar * a * c.s.mstar) * vn;
+      const bool keep = option == TensileDamping::keep;
+      out.push_back(keep ? check_rel("contact_state/tensile_kept", "Fn [N] = Fn_elastic + damping < 0 (tensile keep)",
+                                     total, f.normal, 1e-12)
+                         : check_abs("contact_state/tensile_clipped", "Fn [N] = max(0, Fn_elastic + damping) (tensile clip)",
+                                     0.0, f.normal, 1e-30));
+    }
+  }
+  {  // relative spin (3, 0, 5) rad/s with n along z: rolling (3, 0, 0), twisting 5 about n
+    Contact c;
+    c.p.mu_r = 0.1;
+    c.s.overlap = 1.0e-5;
+    c.s.vrel = c.s.vrel_damping = Vec3::Zero();
+    c.s.wrel_damping = Vec3(3.0, 0.0, 5.0);
+    const ContactForce f = evaluate(c, law);
+    const double fn = 4.0 / 3.0 * c.p.Estar * std::sqrt(c.s.Rstar) * std::pow(c.s.overlap, 1.5);
+    const double M = c.p.mu_r * c.s.Rstar * fn;
+    out.push_back(check_rel("contact_state/rolling_moment", "M_x [N m] = -mu_r R* Fn (against the rolling along x)",
+                            -M, f.rolling.x(), 1e-12));
+    out.push_back(check_abs("contact_state/rolling_without_twist", "M_z / (mu_r R* Fn) [-] (the twist is not resisted)",
+                            0.0, f.rolling.z() / M, 1e-12));
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<Group> law_groups() {
@@ -189,6 +255,9 @@ std::vector<Group> law_groups() {
        coulomb},
       {"stored_energy", "the energy the law reports stored equals the work of its own forces on a reversible path",
        stored_energy},
+      {"contact_state", "damping from the predicted velocity, a tensile normal force kept or clipped as asked, "
+                        "rolling resistance without the twist",
+       contact_state},
   };
 }
 

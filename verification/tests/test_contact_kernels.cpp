@@ -31,10 +31,13 @@ struct Case {
 
 // 1201 spheres in chains, each touching or missing its neighbour by up to 2 % of their reach; pairs of
 // first and second neighbours (2399, not a multiple of any batch width), two materials in three pair
-// tables (rolling resistance on in two). Some spheres are at rest (signed zeros, no rolling), some move
-// fast (separating contacts whose damping outweighs the elastic force: tensile), some spin about the
-// pair's axis only (no rolling); the histories range from none to sliding, some lie along the normal
-// (projected to zero), and the touching flags of pairs apart are set at random (contacts that end now).
+// tables (rolling resistance on in two). Some neighbours are both at rest (no rolling: a zero relative
+// spin), some spheres move fast (separating contacts whose damping outweighs the elastic force: tensile),
+// some pairs spin about their axis only; one stretch of the chain lies and moves in a plane (components
+// that are exactly zero, of either sign, through every operation; that a negation flips the sign of a
+// zero as the scalar law does is caught by the bond kernels' test, which shares the lanes' negation),
+// and some pairs lie exactly along x with a history along x (projected to exactly zero). The histories range from none to sliding, and the touching flags of pairs apart are set
+// at random (contacts that end now).
 Case make_case(dem::TangentialSpring spring) {
   Case c;
   std::mt19937_64 rng(20261224);
@@ -47,10 +50,14 @@ Case make_case(dem::TangentialSpring spring) {
   c.materials.finalise();
   const std::size_t n = 1201;
   Vec3 at(0.0, 0.0, 0.0);
+  auto planar = [](std::size_t k) { return k >= 600 && k < 680; };
+  auto along_x = [](std::size_t k) { return k % 37 == 5; };  // sphere k + 1 lies exactly along x from k
   for (std::size_t k = 0; k < n; ++k) {
     const double rad = r(rng);
     if (k > 0) {
-      const Vec3 dir = Vec3(u(rng), u(rng), u(rng)).normalized();
+      Vec3 dir = Vec3(u(rng), u(rng), u(rng)).normalized();
+      if (planar(k)) dir = Vec3(u(rng), u(rng), 0.0).normalized();
+      if (along_x(k - 1)) dir = Vec3(1.0, 0.0, 0.0);
       at += dir * (c.radius.back() + rad) * (1.0 + 0.02 * u(rng));
     }
     c.x.push_back(at);
@@ -63,10 +70,15 @@ Case make_case(dem::TangentialSpring spring) {
     c.w.push_back(5.0 * Vec3(u(rng), u(rng), u(rng)));
     c.vp.push_back(c.v.back() + 1e-4 * Vec3(u(rng), u(rng), u(rng)));
     c.wp.push_back(c.w.back() + 0.1 * Vec3(u(rng), u(rng), u(rng)));
-    if (k % 11 == 4) c.v.back() = c.w.back() = c.vp.back() = c.wp.back() = Vec3::Zero();
+    if (planar(k)) {
+      c.v.back().z() = c.vp.back().z() = 0.0;
+      c.w.back().x() = c.w.back().y() = c.wp.back().x() = c.wp.back().y() = 0.0;
+    }
+    if (k % 11 == 4 || k % 11 == 5) c.v.back() = c.w.back() = c.vp.back() = c.wp.back() = Vec3::Zero();
   }
   for (std::size_t k = 0; k + 1 < n; ++k)
-    if (k % 13 == 6 && k % 11 != 4 && (k + 1) % 11 != 4) {  // spins about the pair's axis only
+    if (k % 13 == 6 && k % 11 != 4 && k % 11 != 5 && (k + 1) % 11 != 4 && (k + 1) % 11 != 5 && !planar(k) &&
+        !planar(k + 1)) {  // spins about the pair's axis only
       const Vec3 axis = (c.x[k + 1] - c.x[k]).normalized();
       c.w[k] = c.wp[k] = 3.0 * axis;
       c.w[k + 1] = c.wp[k + 1] = -2.0 * axis;
@@ -92,6 +104,8 @@ Case make_case(dem::TangentialSpring spring) {
       c.touching[k] = 1;
       if (k % 5 != 1) c.history[k] = dem::into_tangent_plane(scale * one(rng) * Vec3(u(rng), u(rng), u(rng)), nij);
       if (k % 17 == 8) c.history[k] = scale * nij;
+      if (j == i + 1 && i % 37 == 5) c.history[k] = scale * nij;  // along x: projected to exactly zero
+      if (planar(i) && planar(j)) c.history[k].z() = 0.0;
       if (!touch) c.f[k] = c.ti[k] = c.tj[k] = Vec3(u(rng), u(rng), u(rng));
     }
   }
@@ -108,6 +122,8 @@ dem::PairArrays arrays(Case& c, double dt, dem::TensileDamping tensile) {
 // What a pass over the case exercises: its touching pairs evaluated once more, on copies of the history.
 struct Seen {
   std::size_t touching = 0, ended = 0, tensile = 0, rolling = 0, sliding = 0;
+  std::size_t not_rolling = 0;         // rolling resistance on and Fn > 0, but no relative rolling
+  std::size_t history_projected = 0;   // a history that the turn into the tangent plane makes zero
 };
 template <class Law>
 Seen seen_by(const Law& law, Case& c, double dt) {
@@ -126,7 +142,10 @@ Seen seen_by(const Law& law, Case& c, double dt) {
     ++seen.touching;
     seen.tensile += f.normal <= 0.0;
     seen.rolling += f.rolling.squaredNorm() > 0.0;
-    seen.sliding += f.tangential.norm() >= (1.0 - 1e-9) * p.mu * dem::HertzNormal::terms(p, s).fn_elastic;
+    const bool slides = f.tangential.norm() >= (1.0 - 1e-9) * p.mu * dem::HertzNormal::terms(p, s).fn_elastic;
+    seen.sliding += slides;
+    seen.not_rolling += p.mu_r > 0.0 && f.normal > 0.0 && f.rolling.squaredNorm() == 0.0;
+    seen.history_projected += c.history[k].squaredNorm() > 0.0 && dem::into_tangent_plane(c.history[k], s.n).squaredNorm() == 0.0;
   }
   return seen;
 }
@@ -134,9 +153,9 @@ Seen seen_by(const Law& law, Case& c, double dt) {
 // Sphere-wall touches of the same spheres: 1501 touches (not a multiple of any batch width) with three
 // walls of two materials, two of them moving, overlaps up to 2 % of the radius, normals at random, the
 // same range of histories; the slots of a particle's touches are in increasing order, as the system
-// lists them.
+// lists them, and their geometry and torques are in a list of their own (entries, here in reverse order).
 struct WallCase {
-  std::vector<std::uint32_t> slot;
+  std::vector<std::uint32_t> slot, entry;
   std::vector<double> overlap;
   std::vector<Vec3> normal, history, f, t, wall_velocity;
   std::vector<int> wall_material;
@@ -148,30 +167,32 @@ WallCase make_wall_case(const Case& c, dem::TangentialSpring spring) {
   std::mt19937_64 rng(20261225);
   std::uniform_real_distribution<double> u(-1.0, 1.0), one(0.0, 1.0);
   const std::size_t n = c.radius.size(), slots = n * case_walls;
-  wc.overlap.assign(slots, 0.0);
-  wc.normal.assign(slots, Vec3::Zero());
+  const std::size_t touches = 1501;
+  wc.overlap.assign(touches, 0.0);
+  wc.normal.assign(touches, Vec3::Zero());
+  wc.t.assign(touches, Vec3::Zero());
   wc.history.assign(slots, Vec3::Zero());
   wc.f.assign(slots, Vec3::Zero());
-  wc.t.assign(slots, Vec3::Zero());
   wc.wall_velocity = {Vec3::Zero(), Vec3(0.0, 0.0, -1e-3), Vec3(8.3e-4, 0.0, 0.0)};
   wc.wall_material = {0, 1, 0};
   for (std::size_t i = 0; i < n; ++i) wc.mass.push_back(1.0 / c.inv_mass[i]);
   const double scale = spring == dem::TangentialSpring::total_displacement ? 2e-5 : 2e-5 * 5e4;
-  for (std::size_t k = 0; wc.slot.size() < 1501; ++k) {
+  for (std::size_t k = 0; wc.slot.size() < touches; ++k) {
     const std::size_t slot = k % slots;  // in order, skipping about a third of them
     if (one(rng) < 0.35) continue;
-    const std::size_t i = slot / case_walls;
+    const std::size_t i = slot / case_walls, e = touches - 1 - wc.slot.size();
     wc.slot.push_back(static_cast<std::uint32_t>(slot));
-    wc.overlap[slot] = (k % 19 == 7 ? 1e-6 : 0.02) * one(rng) * c.radius[i];
-    wc.normal[slot] = Vec3(u(rng), u(rng), u(rng)).normalized();
-    if (k % 5 != 1) wc.history[slot] = dem::into_tangent_plane(scale * one(rng) * Vec3(u(rng), u(rng), u(rng)), wc.normal[slot]);
-    if (k % 17 == 8) wc.history[slot] = scale * wc.normal[slot];
+    wc.entry.push_back(static_cast<std::uint32_t>(e));
+    wc.overlap[e] = (k % 19 == 7 ? 1e-6 : 0.02) * one(rng) * c.radius[i];
+    wc.normal[e] = Vec3(u(rng), u(rng), u(rng)).normalized();
+    if (k % 5 != 1) wc.history[slot] = dem::into_tangent_plane(scale * one(rng) * Vec3(u(rng), u(rng), u(rng)), wc.normal[e]);
+    if (k % 17 == 8) wc.history[slot] = scale * wc.normal[e];
   }
   return wc;
 }
 dem::WallTouchArrays wall_arrays(Case& c, WallCase& wc, double dt, dem::TensileDamping tensile) {
   auto flat = [](auto& v) { return reinterpret_cast<decltype(v.data()->data())>(v.data()); };
-  return {wc.slot.data(), case_walls, wc.overlap.data(), flat(wc.normal), flat(c.v), flat(c.w), flat(c.vp), flat(c.wp),
+  return {wc.slot.data(), wc.entry.data(), case_walls, wc.overlap.data(), flat(wc.normal), flat(c.v), flat(c.w), flat(c.vp), flat(c.wp),
           c.radius.data(), wc.mass.data(), c.material.data(), flat(wc.wall_velocity), wc.wall_material.data(),
           c.materials.wall_pair_table(), static_cast<std::size_t>(c.materials.size()), flat(wc.history), flat(wc.f),
           flat(wc.t), dt, tensile};
@@ -180,10 +201,10 @@ template <class Law>
 Seen wall_seen_by(const Law& law, Case& c, WallCase& wc, double dt) {
   const dem::WallTouchArrays a = wall_arrays(c, wc, dt, law.tensile);
   Seen seen;
-  for (std::uint32_t slot : wc.slot) {
-    const std::size_t i = slot / case_walls, w = slot % case_walls;
+  for (std::size_t t = 0; t < wc.slot.size(); ++t) {
+    const std::size_t slot = wc.slot[t], e = wc.entry[t], i = slot / case_walls, w = slot % case_walls;
     const dem::ContactState s =
-        dem::wall_state(dem::sphere_view(a, i), wc.mass[i], wc.overlap[slot], wc.normal[slot], wc.wall_velocity[w], dt);
+        dem::wall_state(dem::sphere_view(a, i), wc.mass[i], wc.overlap[e], wc.normal[e], wc.wall_velocity[w], dt);
     const dem::PairParams& p = c.materials.wall_pair(c.material[i], wc.wall_material[w]);
     dem::ContactHistory h{wc.history[slot]};
     const dem::ContactForce f = law.evaluate(p, s, h);
@@ -216,13 +237,17 @@ void check_law() {
     dem::scalar_contact_pass(law, arrays(ref, dt, tensile), 0, np);
     INFO(Law::name << ", tensile " << (tensile == dem::TensileDamping::clip ? "clip" : "keep") << ": " << seen.touching
                    << " touching, " << seen.ended << " ended, " << seen.tensile << " with Fn <= 0, " << seen.rolling
-                   << " rolling, " << seen.sliding << " sliding");
+                   << " rolling, " << seen.not_rolling << " not rolling with mu_r > 0, " << seen.sliding << " sliding, "
+                   << seen.history_projected
+                   << " histories projected to zero");
     REQUIRE(seen.touching > 600);
     REQUIRE(seen.ended > 100);
     REQUIRE(seen.tensile > 10);
     REQUIRE(seen.rolling > 100);
     REQUIRE(seen.sliding > 100);
     REQUIRE(seen.touching - seen.sliding > 100);
+    REQUIRE(seen.not_rolling > 5);
+    REQUIRE(seen.history_projected > 5);
 
     const auto kernels = dem::contact_kernels(Law::spring);
     REQUIRE(std::string(kernels.front().name) == "sse2");
