@@ -37,7 +37,7 @@ struct Law {
 // The law of hertz_mindlin.hpp, part by part. param(offsetof(PairParams, field)) gathers a field of the
 // lanes' pair parameters; stored is the history of the step before.
 template <class L, TangentialSpring Spring, class Param>
-Law<L> hertz_mindlin(const State<L>& s, const Param& param, const typename L::V3& stored, double step,
+[[gnu::always_inline]] inline Law<L> hertz_mindlin(const State<L>& s, const Param& param, const typename L::V3& stored, double step,
                      TensileDamping tensile) {
   using B = typename L::B;
   using V3 = typename L::V3;
