@@ -104,18 +104,13 @@ void run(const BondArrays& a, std::size_t begin, std::size_t end) {
     const V3 tj = L::add(L::sub(L::scale(n, minus_twist), bending), L::cross(rjn, shear));
 
     // Rows of out: Fn, S (3), Mn, M_t (3), f_i (3), t_i (3), t_j (3), broke.
-    auto store3 = [&](const V3& v, std::size_t row) {
-      v.x.store_aligned(out[row]);
-      v.y.store_aligned(out[row + 1]);
-      v.z.store_aligned(out[row + 2]);
-    };
     tension.store_aligned(out[0]);
-    store3(shear, 1);
+    L::store3(shear, out, 1);
     twist.store_aligned(out[4]);
-    store3(bending, 5);
-    store3(f, 8);
-    store3(ti, 11);
-    store3(tj, 14);
+    L::store3(bending, out, 5);
+    L::store3(f, out, 8);
+    L::store3(ti, out, 11);
+    L::store3(tj, out, 14);
     xsimd::select(breaks, B(1.0), B(0.0)).store_aligned(out[17]);
     for (std::size_t l = 0; l < m; ++l) {
       const std::size_t b = bond[l];

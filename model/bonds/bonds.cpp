@@ -101,15 +101,7 @@ void update_bonds(BondStore& b, const Particles& p, double dt, double time, Bond
                      flat(out.f_i), flat(out.t_i), flat(out.t_j), broke.data(), dt};
   // Each thread takes one contiguous block of bonds; a bond's lanes never mix with another's, so the
   // bits do not depend on how the bonds are split into blocks and batches.
-  if (parallel_worthwhile(nb)) {
-#pragma omp parallel
-    {
-      const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(omp_get_num_threads());
-      kernel.run(a, nb * t / T, nb * (t + 1) / T);
-    }
-  } else {
-    kernel.run(a, 0, nb);
-  }
+  in_thread_blocks(nb, [&](std::size_t begin, std::size_t end) { kernel.run(a, begin, end); });
 
   // Breaks are logged in bond order, so the log is the same for any thread count.
   for (std::size_t k = 0; k < nb; ++k) {

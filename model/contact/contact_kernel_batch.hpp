@@ -158,15 +158,10 @@ void run(const PairArrays& a, std::size_t begin, std::size_t end) {
     // Rows of out: history, force on i, torque on i, torque on j (three each); written back for the m
     // touching pairs of the batch only.
     alignas(64) double out[12][W];
-    auto store3 = [&](const V3& v, std::size_t row) {
-      v.x.store_aligned(out[row]);
-      v.y.store_aligned(out[row + 1]);
-      v.z.store_aligned(out[row + 2]);
-    };
-    store3(law.history, 0);
-    store3(L::sub(law.ft, L::scale(n, law.fn)), 3);
-    store3(L::add(L::cross(rin, law.ft), law.rolling), 6);
-    store3(L::sub(L::cross(rjn, law.ft), law.rolling), 9);
+    L::store3(law.history, out, 0);
+    L::store3(L::sub(law.ft, L::scale(n, law.fn)), out, 3);
+    L::store3(L::add(L::cross(rin, law.ft), law.rolling), out, 6);
+    L::store3(L::sub(L::cross(rjn, law.ft), law.rolling), out, 9);
     for (std::size_t l = 0; l < m; ++l) {
       const std::size_t c = pair[l];
       a.touching[c] = 1;
@@ -223,14 +218,9 @@ void run_walls(const WallTouchArrays& a, std::size_t begin, std::size_t end) {
 
     // Rows of out: history, force, torque (three each); written back for the m touches only.
     alignas(64) double out[9][W];
-    auto store3 = [&](const V3& v, std::size_t row) {
-      v.x.store_aligned(out[row]);
-      v.y.store_aligned(out[row + 1]);
-      v.z.store_aligned(out[row + 2]);
-    };
-    store3(law.history, 0);
-    store3(L::sub(law.ft, L::scale(n, law.fn)), 3);
-    store3(L::add(L::cross(lever, law.ft), law.rolling), 6);
+    L::store3(law.history, out, 0);
+    L::store3(L::sub(law.ft, L::scale(n, law.fn)), out, 3);
+    L::store3(L::add(L::cross(lever, law.ft), law.rolling), out, 6);
     for (std::size_t l = 0; l < m; ++l) {
       const std::size_t s3 = static_cast<std::size_t>(lane_s3[l]), e3 = static_cast<std::size_t>(lane_e3[l]);
       for (std::size_t q = 0; q < 3; ++q) {

@@ -23,6 +23,19 @@ inline bool parallel_worthwhile(std::size_t iterations) {
   return iterations >= parallel_threshold() && omp_get_max_threads() > 1;
 }
 
+// pass(begin, end) over [0, n) in one contiguous block per OpenMP thread (or in one block when the work
+// is too small to split). For the kernels whose items are independent: their bits do not depend on the
+// thread count.
+template <class Pass>
+void in_thread_blocks(std::size_t n, const Pass& pass) {
+  if (!parallel_worthwhile(n)) return pass(std::size_t{0}, n);
+#pragma omp parallel
+  {
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(omp_get_num_threads());
+    pass(n * t / T, n * (t + 1) / T);
+  }
+}
+
 // The one thread pool of the project: runs job(k) for k in [0, n) on up to `threads` threads, each
 // job on one thread (no OpenMP team of its own: teams of concurrent jobs spin against each other on a
 // loaded machine), and returns the exception of every job that threw (empty where it did not). With

@@ -54,6 +54,13 @@ struct Lanes {
     else
       return _mm_set_pd(base[index[W - 1 - l]]...);
   }
+  // v into rows row, row + 1, row + 2 of a block of W-lane rows (aligned).
+  template <std::size_t Rows>
+  static void store3(const V3& v, double (&out)[Rows][W], std::size_t row) {
+    v.x.store_aligned(out[row]);
+    v.y.store_aligned(out[row + 1]);
+    v.z.store_aligned(out[row + 2]);
+  }
   // into_tangent_plane (core/vec.hpp): v projected on the plane normal to n, its length kept.
   static V3 into_tangent_plane(const V3& v, const V3& n) {
     const B len2 = dot(v, v);

@@ -15,6 +15,12 @@
 
 namespace dem {
 
+namespace {
+// The laws with SIMD contact kernels (contact/contact_kernel.hpp).
+template <class Law>
+constexpr bool has_contact_kernel = std::is_same_v<Law, HertzMindlinEDEM> || std::is_same_v<Law, HertzMindlinIncremental>;
+}  // namespace
+
 
 void System::initialise() {
   if (!(settings.dt > 0.0)) throw std::invalid_argument("settings.dt must be > 0");
@@ -134,20 +140,12 @@ void System::sphere_contacts(const Law& law) {
   // two give the same bits. Each thread takes one contiguous block of pairs, and no pair's result
   // depends on another's, so the bits do not depend on the thread count either.
   auto pass = [&](std::size_t begin, std::size_t end) {
-    if constexpr (std::is_same_v<Law, HertzMindlinEDEM> || std::is_same_v<Law, HertzMindlinIncremental>)
+    if constexpr (has_contact_kernel<Law>)
       default_contact_kernel(Law::spring).run(a, begin, end);
     else
       scalar_contact_pass(law, a, begin, end);
   };
-  if (parallel_worthwhile(np)) {
-#pragma omp parallel
-    {
-      const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(omp_get_num_threads());
-      pass(np * t / T, np * (t + 1) / T);
-    }
-  } else {
-    pass(0, np);
-  }
+  in_thread_blocks(np, pass);
 }
 
 template <class Law>
@@ -219,20 +217,12 @@ void System::wall_contacts(const Law& law) {
                           flat(wall_f_), flat(wall_t_), settings.dt, law.tensile};
   const std::size_t nt = wall_touch_slot_.size();
   auto pass = [&](std::size_t begin, std::size_t end) {
-    if constexpr (std::is_same_v<Law, HertzMindlinEDEM> || std::is_same_v<Law, HertzMindlinIncremental>)
+    if constexpr (has_contact_kernel<Law>)
       default_contact_kernel(Law::spring).walls(a, begin, end);
     else
       scalar_wall_pass(law, a, begin, end);
   };
-  if (parallel_worthwhile(nt)) {
-#pragma omp parallel
-    {
-      const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(omp_get_num_threads());
-      pass(nt * t / T, nt * (t + 1) / T);
-    }
-  } else {
-    pass(0, nt);
-  }
+  in_thread_blocks(nt, pass);
 
   // Each particle adds its touches' loads in candidate order.
 #pragma omp parallel for schedule(static) if (parallel_worthwhile(p.size()))

@@ -124,6 +124,14 @@ struct Seen {
   std::size_t touching = 0, ended = 0, tensile = 0, rolling = 0, sliding = 0;
   std::size_t not_rolling = 0;         // rolling resistance on and Fn > 0, but no relative rolling
   std::size_t history_projected = 0;   // a history that the turn into the tangent plane makes zero
+  // One touching contact evaluated to f: its normal force, rolling moment and whether it slides.
+  void count(const dem::PairParams& p, const dem::ContactState& s, const dem::ContactForce& f) {
+    ++touching;
+    tensile += f.normal <= 0.0;
+    rolling += f.rolling.squaredNorm() > 0.0;
+    sliding += f.tangential.norm() >= (1.0 - 1e-9) * p.mu * dem::HertzNormal::terms(p, s).fn_elastic;
+    not_rolling += p.mu_r > 0.0 && f.normal > 0.0 && f.rolling.squaredNorm() == 0.0;
+  }
 };
 template <class Law>
 Seen seen_by(const Law& law, Case& c, double dt) {
@@ -139,12 +147,7 @@ Seen seen_by(const Law& law, Case& c, double dt) {
     const dem::PairParams& p = c.materials.pair(c.material[i], c.material[j]);
     dem::ContactHistory h{c.history[k]};
     const dem::ContactForce f = law.evaluate(p, s, h);
-    ++seen.touching;
-    seen.tensile += f.normal <= 0.0;
-    seen.rolling += f.rolling.squaredNorm() > 0.0;
-    const bool slides = f.tangential.norm() >= (1.0 - 1e-9) * p.mu * dem::HertzNormal::terms(p, s).fn_elastic;
-    seen.sliding += slides;
-    seen.not_rolling += p.mu_r > 0.0 && f.normal > 0.0 && f.rolling.squaredNorm() == 0.0;
+    seen.count(p, s, f);
     seen.history_projected += c.history[k].squaredNorm() > 0.0 && dem::into_tangent_plane(c.history[k], s.n).squaredNorm() == 0.0;
   }
   return seen;
@@ -208,10 +211,7 @@ Seen wall_seen_by(const Law& law, Case& c, WallCase& wc, double dt) {
     const dem::PairParams& p = c.materials.wall_pair(c.material[i], wc.wall_material[w]);
     dem::ContactHistory h{wc.history[slot]};
     const dem::ContactForce f = law.evaluate(p, s, h);
-    ++seen.touching;
-    seen.tensile += f.normal <= 0.0;
-    seen.rolling += f.rolling.squaredNorm() > 0.0;
-    seen.sliding += f.tangential.norm() >= (1.0 - 1e-9) * p.mu * dem::HertzNormal::terms(p, s).fn_elastic;
+    seen.count(p, s, f);
   }
   return seen;
 }
