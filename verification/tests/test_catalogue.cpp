@@ -58,8 +58,8 @@ TEST_CASE("the law-specific cases tell the Hertz-Mindlin laws apart: each passes
       for (const CaseResult& r : tangential_history_cases(law, kind)) {
         INFO(name << " against the " << (kind == TangentialSpring::total_displacement ? "total" : "incremental")
                   << " closed form, " << r.name << ": expected " << r.expected << " measured " << r.measured);
-        // The first case (sticking at one overlap) is the same for both kinds; the others differ.
-        if (own || r.name == "tangential_history/stick")
+        // The first case of each path (sticking at one overlap) is the same for both kinds; the others differ.
+        if (own || r.name.ends_with("/stick"))
           CHECK(r.pass);
         else
           CHECK_FALSE(r.pass);
