@@ -9,8 +9,10 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 
 #include "bonds/bond_kernel.hpp"
+#include "core/small_turn.hpp"
 
 namespace dem::bond_simd {
 
@@ -18,6 +20,31 @@ namespace dem::bond_simd {
 template <class L>
 typename L::V3 turn(const typename L::V3& v, const typename L::V3& k, const typename L::B& c, const typename L::B& s) {
   return L::add(L::add(L::scale(v, c), L::scale(L::cross(k, v), s)), L::scale(k, L::dot(k, v) * (typename L::B(1.0) - c)));
+}
+
+// core/vec.hpp's turn_cos_sin on every lane: the same Taylor series where |a| <= small_turn_max, the C
+// library's in the (rare) lanes beyond.
+template <class L>
+std::pair<typename L::B, typename L::B> turn_cos_sin(const typename L::B& a) {
+  using B = typename L::B;
+  const B a2 = a * a;
+  B c = B(1.0) + a2 * (B(-1.0 / 2.0) + a2 * (B(1.0 / 24.0) + a2 * B(-1.0 / 720.0)));
+  B s = a * (B(1.0) + a2 * (B(-1.0 / 6.0) + a2 * (B(1.0 / 120.0) + a2 * B(-1.0 / 5040.0))));
+  const auto beyond = !(xsimd::abs(a) <= B(small_turn_max));
+  if (xsimd::any(beyond)) {
+    alignas(64) double angle[L::W], cos_lane[L::W], sin_lane[L::W];
+    a.store_aligned(angle);
+    c.store_aligned(cos_lane);
+    s.store_aligned(sin_lane);
+    for (std::size_t l = 0; l < L::W; ++l)
+      if (!(std::abs(angle[l]) <= small_turn_max)) {
+        cos_lane[l] = std::cos(angle[l]);
+        sin_lane[l] = std::sin(angle[l]);
+      }
+    c = B::load_aligned(cos_lane);
+    s = B::load_aligned(sin_lane);
+  }
+  return {c, s};
 }
 
 template <class Arch>
@@ -28,7 +55,6 @@ void run(const BondArrays& a, std::size_t begin, std::size_t end) {
   constexpr std::size_t W = L::W;
   alignas(64) std::int64_t lane_i3[W], lane_j3[W], lane_i[W], lane_j[W], lane_b[W], lane_b3[W];
   alignas(64) double out[18][W];
-  alignas(64) double angle[W], cos_lane[W], sin_lane[W];
   std::size_t bond[W];
 
   std::size_t k = begin;
@@ -64,14 +90,9 @@ void run(const BondArrays& a, std::size_t begin, std::size_t end) {
     const V3 wi = L::gather3(a.w, lane_i3), wj = L::gather3(a.w, lane_j3);
     const V3 wmean = L::scale(L::add(wi, wj), B(0.5));
     const B wm = xsimd::sqrt(L::dot(wmean, wmean));
-    (wm * dt).store_aligned(angle);
-    for (std::size_t l = 0; l < W; ++l) {  // the C library's sine and cosine (one sincos), as the scalar law
-      cos_lane[l] = std::cos(angle[l]);
-      sin_lane[l] = std::sin(angle[l]);
-    }
     const auto turns = wm > B(0.0);
     const V3 axis = L::divide(wmean, wm);
-    const B c = B::load_aligned(cos_lane), s = B::load_aligned(sin_lane);
+    const auto [c, s] = turn_cos_sin<L>(wm * dt);
     V3 shear = L::gather3(a.shear, lane_b3), bending = L::gather3(a.bending, lane_b3);
     shear = L::select(turns, turn<L>(shear, axis, c, s), shear);
     bending = L::select(turns, turn<L>(bending, axis, c, s), bending);

@@ -5,6 +5,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "core/small_turn.hpp"
+
 namespace dem {
 
 using Vec3 = Eigen::Matrix<double, 3, 1, Eigen::DontAlign>;
@@ -14,11 +16,12 @@ inline constexpr double pi = 3.14159265358979323846;
 
 // Rotation about the unit axis k by the angle a (Rodrigues' formula):
 //   R v = v cos a + (k x v) sin a + k (k . v)(1 - cos a),
-// with cos a and sin a computed once for every vector turned by the same rotation.
+// with cos a and sin a computed once (turn_cos_sin) for every vector turned by the same rotation.
 struct AxisRotation {
   Vec3 k;
   double c, s;
-  AxisRotation(const Vec3& axis, double a) : k(axis), c(std::cos(a)), s(std::sin(a)) {}
+  AxisRotation(const Vec3& axis, double a) : AxisRotation(axis, turn_cos_sin(a)) {}
+  AxisRotation(const Vec3& axis, CosSin cs) : k(axis), c(cs.c), s(cs.s) {}
   Vec3 operator()(const Vec3& v) const { return v * c + k.cross(v) * s + k * (k.dot(v) * (1.0 - c)); }
 };
 

@@ -73,8 +73,9 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
 
 // 1003 bonds (not a multiple of any batch width) in chains that share spheres, with loaded histories, a
 // few broken already, some about to break, some without spin (no turn), some with opposite spins (a zero
-// mean spin), some with no shear history, some whose history lies along the axis (projected to zero) and
-// whose spheres move along it only, and a chain of fresh bonds at rest (zero loads: signed zeros).
+// mean spin), some turning too fast for the small-turn series (the C library's cosine and sine), some
+// with no shear history, some whose history lies along the axis (projected to zero) and whose spheres
+// move along it only, and a chain of fresh bonds at rest (zero loads: signed zeros).
 struct Case {
   dem::Particles p;
   dem::BondStore bonds;
@@ -92,6 +93,7 @@ Case make_case() {
     const dem::Vec3 dir = axis_aligned ? dem::Vec3(1.0, 0.0, 0.0) : dem::Vec3(dem::Vec3(u(rng), u(rng), u(rng)).normalized());
     const std::size_t a = c.p.add(at, rad, 2600.0, 0, 1e-3 * dem::Vec3(u(rng), u(rng), u(rng)));
     c.p.w[a] = (k % 11 == 3 || axis_aligned) ? dem::Vec3(dem::Vec3::Zero()) : dem::Vec3(5.0 * dem::Vec3(u(rng), u(rng), u(rng)));
+    if (k % 19 == 6) c.p.w[a] *= 400.0;  // a turn beyond core/small_turn.hpp's series in some lanes (wm dt > 0.01)
     if (axis_aligned) c.p.v[a] = dem::Vec3(2e-3 * u(rng), 0.0, 0.0);  // motion along the axis only
     if (k >= 500 && k < 540) c.p.v[a] = c.p.w[a] = dem::Vec3::Zero();  // a chain at rest
     at += dir * (rad + r(rng)) * (1.0 + 0.01 * u(rng));
@@ -124,6 +126,11 @@ Case make_case() {
 TEST_CASE("every bond kernel gives the scalar law's bits", "[verification]") {
   const Case start = make_case();
   const double dt = 2e-5;
+  std::size_t fast_turns = 0;  // bonds whose turn takes the C library's path: some, not most
+  for (std::size_t k = 0; k < start.bonds.size(); ++k)
+    fast_turns += 0.5 * (start.p.w[start.bonds.pair[k].i] + start.p.w[start.bonds.pair[k].j]).norm() * dt > dem::small_turn_max;
+  CHECK(fast_turns > 20);
+  CHECK(fast_turns < start.bonds.size() / 4);
   Case ref = start;
   dem::BondOutput ref_out;
   std::vector<dem::BondOutput> ref_steps;

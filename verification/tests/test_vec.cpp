@@ -2,6 +2,7 @@
 // puts a turned history back into the tangent plane.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/vec.hpp"
@@ -37,4 +38,27 @@ TEST_CASE("into the tangent plane: normal to n with the length kept", "[verifica
   CHECK(p.dot(n) == Approx(0.0).margin(1e-15));
   CHECK(p.norm() == Approx(v.norm()).epsilon(1e-15));
   CHECK(dem::into_tangent_plane(n * 2.0, n).norm() == 0.0);  // all along n: nothing left to keep
+}
+
+TEST_CASE("the small-turn cosine and sine: within one ulp of the C library's", "[verification]") {
+  // core/small_turn.hpp's series up to 0.01 rad: a wrong last coefficient shows only near the top of the
+  // range (cos's a^6/720 is 1.4e-15 there, 13 ulps; sin's a^7/5040 taken as a^7/720, 10 ulps), so the
+  // whole range is swept, both signs; beyond it the C library's values come back unchanged.
+  int worst_c = 0, worst_s = 0;
+  for (int k = -1000; k <= 1000; ++k) {
+    const double a = dem::small_turn_max * k / 1000.0;
+    const dem::CosSin cs = dem::turn_cos_sin(a);
+    const auto ulps = [](double x, double ref) {
+      return ref == 0.0 ? (x == 0.0 ? 0 : 1000) : int(std::abs(x - ref) / std::abs(std::nextafter(ref, 2.0 * ref) - ref) + 0.5);
+    };
+    worst_c = std::max(worst_c, ulps(cs.c, std::cos(a)));
+    worst_s = std::max(worst_s, ulps(cs.s, std::sin(a)));
+  }
+  CHECK(worst_c <= 1);
+  CHECK(worst_s <= 1);
+  for (double a : {0.0100001, 0.3, -2.0, 7.5}) {
+    CHECK(dem::turn_cos_sin(a).c == std::cos(a));
+    CHECK(dem::turn_cos_sin(a).s == std::sin(a));
+  }
+  CHECK(std::isnan(dem::turn_cos_sin(std::nan("")).c));
 }
