@@ -160,36 +160,40 @@ void System::wall_contacts(const Law& law) {
   const double merge_cos = std::cos(settings.wall_merge_angle_deg * pi / 180.0);
 #pragma omp parallel for schedule(static) if (parallel_worthwhile(p.size()))
   for (std::size_t i = 0; i < p.size(); ++i) {
-    std::array<WallTouch, max_walls> touches;
-    std::array<bool, max_walls> hit{};
-    for (std::uint32_t e = wall_cand_start_[i]; e < wall_cand_start_[i + 1]; ++e) {
-      const std::uint32_t w = wall_cand_[e];
-      hit[w] = touch(walls[w], p.x[i], p.radius[i], touches[w]);
+    // Per candidate entry e: hit[e - c0], and the touch's overlap and normal straight into the pass's
+    // scratch (no per-wall array to initialise on every particle).
+    const std::uint32_t c0 = wall_cand_start_[i], c1 = wall_cand_start_[i + 1];
+    std::array<bool, max_walls> hit;  // entries c0..c1 - 1 are set before they are read
+    for (std::uint32_t e = c0; e < c1; ++e) {
+      WallTouch t;
+      hit[e - c0] = touch(walls[wall_cand_[e]], p.x[i], p.radius[i], t);
+      if (hit[e - c0]) {
+        wall_overlap_[e] = t.overlap;
+        wall_n_[e] = t.n;
+      }
     }
     // One physical contact seen by two primitives (a sphere on the seam of a ring and its rim, or on
-    // the edge shared by two walls) has two nearly parallel normals: keep only the deeper one.
-    const std::uint32_t c0 = wall_cand_start_[i], c1 = wall_cand_start_[i + 1];
+    // the edge shared by two walls) has two nearly parallel normals: keep only the deeper one (on a tie,
+    // the wall listed first).
     if (merge_cos < 1.0)
       for (std::uint32_t e = c0; e < c1; ++e)
-        for (std::uint32_t f = c0; f < c1 && hit[wall_cand_[e]]; ++f) {
-          const std::uint32_t w = wall_cand_[e], u = wall_cand_[f];
-          if (u != w && hit[u] && touches[u].n.dot(touches[w].n) > merge_cos &&
-              (touches[u].overlap > touches[w].overlap || (touches[u].overlap == touches[w].overlap && u < w)))
-            hit[w] = false;
-        }
-    // Only candidate walls can touch; the other slots stay empty (see refresh_neighbours).
+        for (std::uint32_t f = c0; f < c1 && hit[e - c0]; ++f)
+          if (f != e && hit[f - c0] && wall_n_[f].dot(wall_n_[e]) > merge_cos &&
+              (wall_overlap_[f] > wall_overlap_[e] || (wall_overlap_[f] == wall_overlap_[e] && f < e)))
+            hit[e - c0] = false;
+    // Only candidate walls can touch; the other slots stay empty (see refresh_neighbours). A slot not
+    // touching holds no history and no force, so only a contact that just ended is cleared.
     for (std::uint32_t e = c0; e < c1; ++e) {
-      const std::uint32_t w = wall_cand_[e];
-      const std::size_t slot = i * nw + w;
-      if (!hit[w]) {
-        wall_history_[slot] = {};
-        wall_touching_[slot] = 0;
-        wall_f_[slot] = Vec3::Zero();
+      const std::size_t slot = i * nw + wall_cand_[e];
+      if (!hit[e - c0]) {
+        if (wall_touching_[slot]) {
+          wall_history_[slot] = {};
+          wall_touching_[slot] = 0;
+          wall_f_[slot] = Vec3::Zero();
+        }
         continue;
       }
       wall_touching_[slot] = 1;
-      wall_overlap_[e] = touches[w].overlap;
-      wall_n_[e] = touches[w].n;
     }
   }
 
