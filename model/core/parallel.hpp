@@ -23,6 +23,20 @@ inline bool parallel_worthwhile(std::size_t iterations) {
   return iterations >= parallel_threshold() && omp_get_max_threads() > 1;
 }
 
+// body(i) for every i in [0, n), in static blocks over the OpenMP threads when that is worthwhile, else
+// in order on this thread without entering OpenMP: an `omp parallel for if (...)` whose condition is
+// false still enters libgomp, which costs several futex system calls per loop even on one thread. Each
+// i must write only its own outputs, so the bits do not depend on the choice.
+template <class Body>
+void for_each_index(std::size_t n, Body&& body) {
+  if (!parallel_worthwhile(n)) {
+    for (std::size_t i = 0; i < n; ++i) body(i);
+    return;
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) body(i);
+}
+
 // pass(begin, end) over [0, n) in one contiguous block per OpenMP thread (or in one block when the work
 // is too small to split). For the kernels whose items are independent: their bits do not depend on the
 // thread count.

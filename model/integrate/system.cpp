@@ -158,8 +158,7 @@ void System::wall_contacts(const Law& law) {
   wall_n_.resize(wall_cand_.size());
   wall_t_.resize(wall_cand_.size());
   const double merge_cos = std::cos(settings.wall_merge_angle_deg * pi / 180.0);
-#pragma omp parallel for schedule(static) if (parallel_worthwhile(p.size()))
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for_each_index(p.size(), [&](std::size_t i) {
     // Per candidate entry e: hit[e - c0], and the touch's overlap and normal straight into the pass's
     // scratch (no per-wall array to initialise on every particle).
     const std::uint32_t c0 = wall_cand_start_[i], c1 = wall_cand_start_[i + 1];
@@ -195,7 +194,7 @@ void System::wall_contacts(const Law& law) {
       }
       wall_touching_[slot] = 1;
     }
-  }
+  });
 
   // The law on the touches: the Hertz-Mindlin laws on SIMD batches (contact/contact_kernel.hpp), any
   // other law touch by touch; the same bits either way, on any thread count.
@@ -229,14 +228,14 @@ void System::wall_contacts(const Law& law) {
   in_thread_blocks(nt, pass);
 
   // Each particle adds its touches' loads in candidate order.
-#pragma omp parallel for schedule(static) if (parallel_worthwhile(p.size()))
-  for (std::size_t i = 0; i < p.size(); ++i)
+  for_each_index(p.size(), [&](std::size_t i) {
     for (std::uint32_t e = wall_cand_start_[i]; e < wall_cand_start_[i + 1]; ++e) {
       const std::size_t slot = i * nw + wall_cand_[e];
       if (!wall_touching_[slot]) continue;
       p.f[i] += wall_f_[slot];
       p.t[i] += wall_t_[e];
     }
+  });
 }
 
 void System::evaluate_forces() {
@@ -250,8 +249,7 @@ void System::evaluate_forces() {
   w_pred_.resize(n);
   const double h = 0.5 * settings.dt;
   const double c = settings.viscous_damping;
-#pragma omp parallel for schedule(static) if (parallel_worthwhile(n))
-  for (std::size_t i = 0; i < n; ++i) {
+  for_each_index(n, [&](std::size_t i) {
     const bool free = p.motion[i] == Motion::free;
     v_pred_[i] = free ? Vec3(p.v[i] + h * p.inv_mass[i] * p.f[i]) : p.v[i];
     w_pred_[i] = free ? Vec3(p.w[i] + h * p.inv_inertia[i] * p.t[i]) : p.w[i];
@@ -261,7 +259,7 @@ void System::evaluate_forces() {
       p.f[i] -= c * p.mass[i] * p.v[i];
       p.t[i] -= c / p.inv_inertia[i] * p.w[i];
     }
-  }
+  });
 
   if (settings.particle_contacts) {
     std::visit([&](const auto& l) { sphere_contacts(l); }, law);
@@ -278,8 +276,7 @@ void System::evaluate_forces() {
   const Incidence& inc = neighbours_.incidence();
   const Incidence& binc = bonds.incidence;
   const bool have_bonds = bonds.size() > 0;
-#pragma omp parallel for schedule(static) if (parallel_worthwhile(n))
-  for (std::size_t i = 0; i < n; ++i) {
+  for_each_index(n, [&](std::size_t i) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (std::uint32_t e = inc.start[i]; e < inc.start[i + 1]; ++e) {
       const std::uint32_t k = inc.pair[e];
@@ -305,7 +302,7 @@ void System::evaluate_forces() {
     }
     p.f[i] += f;
     p.t[i] += t;
-  }
+  });
 
   std::visit([&](const auto& l) { wall_contacts(l); }, law);
   for (std::size_t w = 0; w < walls.size(); ++w) walls[w].force = Vec3::Zero();
@@ -319,14 +316,13 @@ void System::step() {
   Particles& p = particles;
   const double dt = settings.dt, h = 0.5 * dt;
   const std::size_t n = p.size();
-#pragma omp parallel for schedule(static) if (parallel_worthwhile(n))
-  for (std::size_t i = 0; i < n; ++i) {
+  for_each_index(n, [&](std::size_t i) {
     if (p.motion[i] == Motion::free) {
       p.v[i] += h * p.inv_mass[i] * p.f[i];
       p.w[i] += h * p.inv_inertia[i] * p.t[i];
     }
     p.x[i] += dt * p.v[i];
-  }
+  });
   for (Wall& w : walls) w.origin += dt * w.velocity;
   time += dt;
   ++steps;
@@ -341,12 +337,11 @@ void System::step() {
     if (p.motion[i] != Motion::free)
       add_work(-((p.f[i] - p.mass[i] * settings.gravity - p.f_ext[i]).dot(p.v[i]) + (p.t[i] - p.t_ext[i]).dot(p.w[i])) * dt);
   if (settings.guard_interval > 0 && steps % settings.guard_interval == 0) check_guards();
-#pragma omp parallel for schedule(static) if (parallel_worthwhile(n))
-  for (std::size_t i = 0; i < n; ++i) {
-    if (p.motion[i] != Motion::free) continue;
+  for_each_index(n, [&](std::size_t i) {
+    if (p.motion[i] != Motion::free) return;
     p.v[i] += h * p.inv_mass[i] * p.f[i];
     p.w[i] += h * p.inv_inertia[i] * p.t[i];
-  }
+  });
 }
 
 void System::check_guards() {

@@ -48,8 +48,7 @@ std::vector<Pair> find_pairs(const std::vector<Vec3>& x, const std::vector<doubl
 
   // For each i, gather partners j > i from the 27 surrounding cells, then sort them.
   std::vector<std::vector<std::uint32_t>> partners(n);
-#pragma omp parallel for schedule(static) if (parallel_worthwhile(n))
-  for (std::size_t i = 0; i < n; ++i) {
+  for_each_index(n, [&](std::size_t i) {
     const long c = cell_of[i];
     const long cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
     auto& mine = partners[i];
@@ -67,7 +66,7 @@ std::vector<Pair> find_pairs(const std::vector<Vec3>& x, const std::vector<doubl
           }
         }
     std::sort(mine.begin(), mine.end());
-  }
+  });
   std::size_t total = 0;
   for (const auto& p : partners) total += p.size();
   out.reserve(total);
