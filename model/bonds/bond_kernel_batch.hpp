@@ -22,28 +22,31 @@ typename L::V3 turn(const typename L::V3& v, const typename L::V3& k, const type
   return L::add(L::add(L::scale(v, c), L::scale(L::cross(k, v), s)), L::scale(k, L::dot(k, v) * (typename L::B(1.0) - c)));
 }
 
-// core/vec.hpp's turn_cos_sin on every lane: the same Taylor series where |a| <= small_turn_max, the C
-// library's in the (rare) lanes beyond.
+// The lanes whose |a| is beyond small_turn_max get the C library's cosine and sine (rare: kept out of line).
 template <class L>
-std::pair<typename L::B, typename L::B> turn_cos_sin(const typename L::B& a) {
+[[gnu::noinline, gnu::cold]] void library_cos_sin_beyond(const typename L::B& a, typename L::B& c, typename L::B& s) {
+  using B = typename L::B;
+  alignas(64) double angle[L::W], cos_lane[L::W], sin_lane[L::W];
+  a.store_aligned(angle);
+  c.store_aligned(cos_lane);
+  s.store_aligned(sin_lane);
+  for (std::size_t l = 0; l < L::W; ++l)
+    if (!(std::abs(angle[l]) <= small_turn_max)) {
+      cos_lane[l] = std::cos(angle[l]);
+      sin_lane[l] = std::sin(angle[l]);
+    }
+  c = B::load_aligned(cos_lane);
+  s = B::load_aligned(sin_lane);
+}
+
+// core/small_turn.hpp's turn_cos_sin on every lane: the same Taylor series where |a| <= small_turn_max.
+template <class L>
+[[gnu::always_inline]] inline std::pair<typename L::B, typename L::B> turn_cos_sin(const typename L::B& a) {
   using B = typename L::B;
   const B a2 = a * a;
   B c = B(1.0) + a2 * (B(-1.0 / 2.0) + a2 * (B(1.0 / 24.0) + a2 * B(-1.0 / 720.0)));
   B s = a * (B(1.0) + a2 * (B(-1.0 / 6.0) + a2 * (B(1.0 / 120.0) + a2 * B(-1.0 / 5040.0))));
-  const auto beyond = !(xsimd::abs(a) <= B(small_turn_max));
-  if (xsimd::any(beyond)) {
-    alignas(64) double angle[L::W], cos_lane[L::W], sin_lane[L::W];
-    a.store_aligned(angle);
-    c.store_aligned(cos_lane);
-    s.store_aligned(sin_lane);
-    for (std::size_t l = 0; l < L::W; ++l)
-      if (!(std::abs(angle[l]) <= small_turn_max)) {
-        cos_lane[l] = std::cos(angle[l]);
-        sin_lane[l] = std::sin(angle[l]);
-      }
-    c = B::load_aligned(cos_lane);
-    s = B::load_aligned(sin_lane);
-  }
+  if (xsimd::any(!(xsimd::abs(a) <= B(small_turn_max)))) library_cos_sin_beyond<L>(a, c, s);
   return {c, s};
 }
 
