@@ -27,9 +27,13 @@ struct PairArrays {
   std::size_t materials;
   double* history;         // ContactHistory::tangential of pair k at 3k (advanced in place)
   std::uint8_t* touching;  // 1 while the pair touches
-  double *f, *t_i, *t_j;   // force on i, torque on i and on j of pair k at 3k (zero for pairs apart)
+  // Force on i, torque on i and on j of pair k at 3 (k - out_begin): written for the pairs that touch,
+  // zeroed for a contact that has just ended; the slot of a pair long apart is not written. out_begin
+  // lets a pass over one block of pairs write into a scratch of that block's size.
+  double *f, *t_i, *t_j;
   double dt;
   TensileDamping tensile;
+  std::size_t out_begin = 0;
 };
 
 // Raw views of one step's sphere-wall touches (the system finds them: walls/walls.hpp, touch), the

@@ -113,10 +113,10 @@ void run(const PairArrays& a, std::size_t begin, std::size_t end) {
       const double dx = a.x[3 * j] - a.x[3 * i], dy = a.x[3 * j + 1] - a.x[3 * i + 1], dz = a.x[3 * j + 2] - a.x[3 * i + 2];
       const double reach = a.radius[i] + a.radius[j];
       if (dx * dx + dy * dy + dz * dz >= reach * reach) {  // spheres_touch (integrate/contact_pass.hpp)
-        if (a.touching[k]) {  // the contact just ended (slots of pairs apart already hold zeros)
+        if (a.touching[k]) {  // the contact just ended (the history of a pair apart is zero)
           a.touching[k] = 0;
-          for (std::size_t q = 0; q < 3; ++q)
-            a.history[3 * k + q] = a.f[3 * k + q] = a.t_i[3 * k + q] = a.t_j[3 * k + q] = 0.0;
+          const std::size_t o = 3 * (k - a.out_begin);
+          for (std::size_t q = 0; q < 3; ++q) a.history[3 * k + q] = a.f[o + q] = a.t_i[o + q] = a.t_j[o + q] = 0.0;
         }
         continue;
       }
@@ -163,13 +163,13 @@ void run(const PairArrays& a, std::size_t begin, std::size_t end) {
     L::store3(L::add(L::cross(rin, law.ft), law.rolling), out, 6);
     L::store3(L::sub(L::cross(rjn, law.ft), law.rolling), out, 9);
     for (std::size_t l = 0; l < m; ++l) {
-      const std::size_t c = pair[l];
+      const std::size_t c = pair[l], o = 3 * (c - a.out_begin);
       a.touching[c] = 1;
       for (std::size_t q = 0; q < 3; ++q) {
         a.history[3 * c + q] = out[q][l];
-        a.f[3 * c + q] = out[3 + q][l];
-        a.t_i[3 * c + q] = out[6 + q][l];
-        a.t_j[3 * c + q] = out[9 + q][l];
+        a.f[o + q] = out[3 + q][l];
+        a.t_i[o + q] = out[6 + q][l];
+        a.t_j[o + q] = out[9 + q][l];
       }
     }
   }

@@ -78,6 +78,7 @@ namespace {
 // The two bodies (or the body and the plane z = 0) as a System, not yet initialised.
 void build(System& sys, const ImpactSetup& s, const AnyLaw& law) {
   sys.law = with_tensile(law, s.tensile);
+  sys.keep_pair_loads = true;  // the meter reads the pair's force (frame)
   const int m1 = sys.materials.add(material_of(s.body1, "body1"));
   const int m2 = s.wall ? m1 : sys.materials.add(material_of(s.body2, "body2"));
   sys.materials.set_pair_material(m1, m2, {s.restitution, s.friction});

@@ -73,9 +73,10 @@ void scalar_contact_pass(const Law& law, const PairArrays& a, std::size_t begin,
   for (std::size_t k = begin; k < end; ++k) {
     const std::uint32_t i = a.pair[2 * k], j = a.pair[2 * k + 1];
     if (!spheres_touch(load3(a.x, i), load3(a.x, j), a.radius[i], a.radius[j])) {
-      if (a.touching[k]) {  // the contact just ended (slots of pairs apart already hold zeros)
+      if (a.touching[k]) {  // the contact just ended (the history of a pair apart is zero)
         a.touching[k] = 0;
-        for (double* slot : {a.history, a.f, a.t_i, a.t_j}) store3(slot, k, Vec3::Zero());
+        store3(a.history, k, Vec3::Zero());
+        for (double* slot : {a.f, a.t_i, a.t_j}) store3(slot, k - a.out_begin, Vec3::Zero());
       }
       continue;
     }
@@ -85,9 +86,9 @@ void scalar_contact_pass(const Law& law, const PairArrays& a, std::size_t begin,
     const double half = 0.5 * s.overlap;
     a.touching[k] = 1;
     store3(a.history, k, h.tangential);
-    store3(a.f, k, c.on_i(s.n));
-    store3(a.t_i, k, ((a.radius[i] - half) * s.n).cross(c.tangential) + c.rolling);
-    store3(a.t_j, k, ((a.radius[j] - half) * s.n).cross(c.tangential) - c.rolling);
+    store3(a.f, k - a.out_begin, c.on_i(s.n));
+    store3(a.t_i, k - a.out_begin, ((a.radius[i] - half) * s.n).cross(c.tangential) + c.rolling);
+    store3(a.t_j, k - a.out_begin, ((a.radius[j] - half) * s.n).cross(c.tangential) - c.rolling);
   }
 }
 

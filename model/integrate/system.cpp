@@ -19,6 +19,30 @@ namespace {
 // The laws with SIMD contact kernels (contact/contact_kernel.hpp).
 template <class Law>
 constexpr bool has_contact_kernel = std::is_same_v<Law, HertzMindlinEDEM> || std::is_same_v<Law, HertzMindlinIncremental>;
+
+// Adds the loads of items [begin, end) of a pair list (contacts or bonds; each the force on i and the
+// torques on i and on j, at f[k - offset], ti[k - offset], tj[k - offset]) to their particles' f and t,
+// item by item in order; items that do not touch (touching[k] == 0, if given) are skipped, as the zeros
+// they would add change no sum. While consecutive items share their particle i, its sums stay in
+// registers: the same additions in the same order, without a store and a load between two of them.
+void add_pair_loads(Particles& p, const Pair* pairs, const std::uint8_t* touching, const Vec3* f, const Vec3* ti,
+                    const Vec3* tj, std::size_t begin, std::size_t end, std::size_t offset = 0) {
+  std::size_t k = begin;
+  while (k < end) {
+    const std::uint32_t i = pairs[k].i;
+    Vec3 fi = p.f[i], tti = p.t[i];
+    for (; k < end && pairs[k].i == i; ++k) {
+      if (touching && !touching[k]) continue;
+      const std::uint32_t j = pairs[k].j;
+      fi += f[k - offset];
+      tti += ti[k - offset];
+      p.f[j] -= f[k - offset];
+      p.t[j] += tj[k - offset];
+    }
+    p.f[i] = fi;
+    p.t[i] = tti;
+  }
+}
 }  // namespace
 
 
@@ -118,9 +142,23 @@ void System::refresh_neighbours() {
   }
   history_ = std::move(carried);
   touching_ = std::move(carried_touching);
-  pair_f_.assign(fresh.size(), Vec3::Zero());
-  pair_ti_.assign(fresh.size(), Vec3::Zero());
-  pair_tj_.assign(fresh.size(), Vec3::Zero());
+  pair_f_.clear();  // sized again where they are needed (sphere_contacts)
+  pair_ti_.clear();
+  pair_tj_.clear();
+}
+
+// The loads that do not come from contacts: gravity, the constant external loads, the background damping.
+inline Vec3 System::base_force(std::size_t i) const {
+  const Particles& p = particles;
+  Vec3 f = p.mass[i] * settings.gravity + p.f_ext[i];
+  if (settings.viscous_damping > 0.0) f -= settings.viscous_damping * p.mass[i] * p.v[i];
+  return f;
+}
+inline Vec3 System::base_torque(std::size_t i) const {
+  const Particles& p = particles;
+  Vec3 t = p.t_ext[i];
+  if (settings.viscous_damping > 0.0) t -= settings.viscous_damping / p.inv_inertia[i] * p.w[i];
+  return t;
 }
 
 template <class Law>
@@ -129,23 +167,50 @@ void System::sphere_contacts(const Law& law) {
                 sizeof(Pair) == 2 * sizeof(std::uint32_t));
   const auto& pairs = neighbours_.pairs();
   const std::size_t np = pairs.size();
-  Particles& p = particles;
-  auto flat = [](auto& v) { return reinterpret_cast<decltype(v.data()->data())>(v.data()); };
-  const PairArrays a{reinterpret_cast<const std::uint32_t*>(pairs.data()), flat(p.x), flat(p.v), flat(p.w),
-                     flat(v_pred_), flat(w_pred_), p.radius.data(), p.inv_mass.data(), p.material.data(),
-                     materials.pair_table(), static_cast<std::size_t>(materials.size()),
-                     reinterpret_cast<double*>(history_.data()), touching_.data(), flat(pair_f_), flat(pair_ti_),
-                     flat(pair_tj_), settings.dt, law.tensile};
+  Particles& p = particles;  // on one thread, f and t sum the loads of the pairs (evaluate_forces)
+  // The loads go to arrays parallel to the pair list when the gather pass or keep_pair_loads needs them.
+  const bool full = keep_pair_loads || !one_pass_;
+  if (full && pair_f_.size() != np) {
+    pair_f_.assign(np, Vec3::Zero());
+    pair_ti_.assign(np, Vec3::Zero());
+    pair_tj_.assign(np, Vec3::Zero());
+  }
+  auto flat = [](auto* v) { return reinterpret_cast<double*>(v); };
+  PairArrays a{reinterpret_cast<const std::uint32_t*>(pairs.data()), flat(p.x.data()), flat(p.v.data()),
+               flat(p.w.data()), flat(v_pred_.data()), flat(w_pred_.data()), p.radius.data(), p.inv_mass.data(),
+               p.material.data(), materials.pair_table(), static_cast<std::size_t>(materials.size()),
+               reinterpret_cast<double*>(history_.data()), touching_.data(), flat(pair_f_.data()),
+               flat(pair_ti_.data()), flat(pair_tj_.data()), settings.dt, law.tensile};
   // The Hertz-Mindlin laws on SIMD batches (contact/contact_kernel.hpp), any other law pair by pair; the
-  // two give the same bits. Each thread takes one contiguous block of pairs, and no pair's result
-  // depends on another's, so the bits do not depend on the thread count either.
+  // two give the same bits. No pair's result depends on another's.
   auto pass = [&](std::size_t begin, std::size_t end) {
     if constexpr (has_contact_kernel<Law>)
       default_contact_kernel(Law::spring).run(a, begin, end);
     else
       scalar_contact_pass(law, a, begin, end);
   };
-  in_thread_blocks(np, pass);
+  // Over threads: each takes one contiguous block of pairs, and the gather pass adds them up.
+  if (!one_pass_) return in_thread_blocks(np, pass);
+  // On one thread: block by block, each block's loads added to its particles while they are still in
+  // cache, in pair order (see evaluate_forces); unless they are kept, into a scratch of one block.
+  constexpr std::size_t block = 256;
+  if (!full) {
+    block_f_.resize(block);
+    block_ti_.resize(block);
+    block_tj_.resize(block);
+    a.f = flat(block_f_.data());
+    a.t_i = flat(block_ti_.data());
+    a.t_j = flat(block_tj_.data());
+  }
+  const Vec3* f = full ? pair_f_.data() : block_f_.data();
+  const Vec3* ti = full ? pair_ti_.data() : block_ti_.data();
+  const Vec3* tj = full ? pair_tj_.data() : block_tj_.data();
+  for (std::size_t b = 0; b < np; b += block) {
+    const std::size_t e = std::min(np, b + block);
+    a.out_begin = full ? 0 : b;
+    pass(b, e);
+    add_pair_loads(p, pairs.data(), touching_.data(), f, ti, tj, b, e, a.out_begin);
+  }
 }
 
 template <class Law>
@@ -227,8 +292,11 @@ void System::wall_contacts(const Law& law) {
   };
   in_thread_blocks(nt, pass);
 
-  // Each particle adds its touches' loads in candidate order.
+  // Each particle adds the base loads to the sum of its pairs and bonds (evaluate_forces), then its
+  // touches' loads in candidate order.
   for_each_index(p.size(), [&](std::size_t i) {
+    p.f[i] = base_force(i) + p.f[i];
+    p.t[i] = base_torque(i) + p.t[i];
     for (std::uint32_t e = wall_cand_start_[i]; e < wall_cand_start_[i + 1]; ++e) {
       const std::size_t slot = i * nw + wall_cand_[e];
       if (!wall_touching_[slot]) continue;
@@ -248,48 +316,48 @@ void System::evaluate_forces() {
   v_pred_.resize(n);
   w_pred_.resize(n);
   const double h = 0.5 * settings.dt;
-  const double c = settings.viscous_damping;
+  // Each particle sums the loads of its pairs, then of its bonds, in increasing order, in f and t, and
+  // the wall pass adds that sum to the base loads. On one thread the contact pass adds each block of
+  // pairs as it evaluates it, and the bonds follow one by one; over threads a gather pass adds them per
+  // particle. The same additions in the same order either way: the same bits on any number of threads.
+  one_pass_ = !parallel_worthwhile(n);
   for_each_index(n, [&](std::size_t i) {
     const bool free = p.motion[i] == Motion::free;
     v_pred_[i] = free ? Vec3(p.v[i] + h * p.inv_mass[i] * p.f[i]) : p.v[i];
     w_pred_[i] = free ? Vec3(p.w[i] + h * p.inv_inertia[i] * p.t[i]) : p.w[i];
-    p.f[i] = p.mass[i] * settings.gravity + p.f_ext[i];
-    p.t[i] = p.t_ext[i];
-    if (c > 0.0) {
-      p.f[i] -= c * p.mass[i] * p.v[i];
-      p.t[i] -= c / p.inv_inertia[i] * p.w[i];
-    }
+    p.f[i] = p.t[i] = Vec3::Zero();
   });
 
   if (settings.particle_contacts) {
     std::visit([&](const auto& l) { sphere_contacts(l); }, law);
   } else {
-    std::fill(pair_f_.begin(), pair_f_.end(), Vec3::Zero());
-    std::fill(pair_ti_.begin(), pair_ti_.end(), Vec3::Zero());
-    std::fill(pair_tj_.begin(), pair_tj_.end(), Vec3::Zero());
-    std::fill(touching_.begin(), touching_.end(), 0);
+    std::fill(touching_.begin(), touching_.end(), 0);  // no pair touches (its loads are not read)
   }
   update_bonds(bonds, p, settings.dt, time, bond_out_);
 
-  // Gather pass: each particle sums its pairs and bonds in increasing order.
-  const auto& pairs = neighbours_.pairs();
-  const Incidence& inc = neighbours_.incidence();
-  const Incidence& binc = bonds.incidence;
-  const bool have_bonds = bonds.size() > 0;
-  for_each_index(n, [&](std::size_t i) {
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    for (std::uint32_t e = inc.start[i]; e < inc.start[i + 1]; ++e) {
-      const std::uint32_t k = inc.pair[e];
-      if (pairs[k].i == i) {
-        f += pair_f_[k];
-        t += pair_ti_[k];
-      } else {
-        f -= pair_f_[k];
-        t += pair_tj_[k];
+  if (one_pass_) {
+    add_pair_loads(p, bonds.pair.data(), nullptr, bond_out_.f_i.data(), bond_out_.t_i.data(), bond_out_.t_j.data(), 0,
+                   bonds.size());
+  } else {
+    // The gather pass: each particle sums its pairs, then its bonds, in increasing order.
+    const auto& pairs = neighbours_.pairs();
+    const Incidence& inc = neighbours_.incidence();
+    const Incidence& binc = bonds.incidence;
+    const bool have_bonds = bonds.size() > 0;
+    for_each_index(n, [&](std::size_t i) {
+      Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+      for (std::uint32_t e = inc.start[i]; e < inc.start[i + 1]; ++e) {
+        const std::uint32_t k = inc.pair[e];
+        if (!touching_[k]) continue;  // its slot may hold the loads of an earlier contact
+        if (pairs[k].i == i) {
+          f += pair_f_[k];
+          t += pair_ti_[k];
+        } else {
+          f -= pair_f_[k];
+          t += pair_tj_[k];
+        }
       }
-    }
-    if (have_bonds) {
-      for (std::uint32_t e = binc.start[i]; e < binc.start[i + 1]; ++e) {
+      for (std::uint32_t e = binc.start[i]; e < binc.start[i + 1] && have_bonds; ++e) {
         const std::uint32_t k = binc.pair[e];
         if (bonds.pair[k].i == i) {
           f += bond_out_.f_i[k];
@@ -299,10 +367,10 @@ void System::evaluate_forces() {
           t += bond_out_.t_j[k];
         }
       }
-    }
-    p.f[i] += f;
-    p.t[i] += t;
-  });
+      p.f[i] = f;
+      p.t[i] = t;
+    });
+  }
 
   std::visit([&](const auto& l) { wall_contacts(l); }, law);
   for (std::size_t w = 0; w < walls.size(); ++w) walls[w].force = Vec3::Zero();
@@ -460,6 +528,11 @@ double System::max_overlap_ratio() const {
     worst = std::max(worst, overlap / std::min(p.radius[i], p.radius[j]));
   }
   return worst;
+}
+
+Vec3 System::pair_force(std::size_t k) const {
+  if (!keep_pair_loads) throw std::logic_error("System::pair_force needs keep_pair_loads = true before the evaluation");
+  return touching_[k] ? pair_f_[k] : Vec3::Zero();
 }
 
 std::size_t System::contact_count() const {

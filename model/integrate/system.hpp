@@ -1,10 +1,12 @@
 #pragma once
 // A DEM system: particles, walls, bonds, one contact law, and the velocity-Verlet step.
 //
-// Force evaluation is two-pass so that it needs no atomics and gives the same bits for any thread
-// count: pass 1 evaluates every neighbour pair (and every bond) into per-pair arrays; pass 2 gathers,
-// for each particle, its pairs in increasing pair order. Contact histories live in a flat array
-// parallel to the sorted neighbour list and are carried across rebuilds by their (i, j) key.
+// Force evaluation needs no atomics and gives the same bits for any thread count: every particle sums
+// the loads of its pairs, then of its bonds, in increasing order. Over threads, pass 1 evaluates every
+// neighbour pair (and every bond) into per-pair arrays and pass 2 gathers them per particle; on one
+// thread, each block of pairs is added to its particles as soon as it is evaluated. Contact histories
+// live in a flat array parallel to the sorted neighbour list and are carried across rebuilds by their
+// (i, j) key.
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -72,6 +74,9 @@ class System {
   Settings settings;
   double time = 0.0;
   std::uint64_t steps = 0;
+  // Keep every pair's loads of the last evaluation for pair_force(). Off, the pass on one thread adds
+  // them to the particles block by block and keeps none (less memory traffic per step).
+  bool keep_pair_loads = false;
 
   // Mixes material pairs, builds the neighbour list and evaluates the initial forces.
   void initialise();
@@ -93,8 +98,8 @@ class System {
   std::size_t wall_contact_count() const;  // sphere-wall contacts
   const std::vector<Pair>& neighbour_pairs() const { return neighbours_.pairs(); }
   std::uint64_t neighbour_builds() const { return neighbours_.builds(); }
-  // Contact force on i for neighbour pair k (zero if not in contact).
-  const Vec3& pair_force(std::size_t k) const { return pair_f_[k]; }
+  // Contact force on i for neighbour pair k (zero if not in contact); needs keep_pair_loads.
+  Vec3 pair_force(std::size_t k) const;
   const ContactHistory& pair_history(std::size_t k) const { return history_[k]; }
   // Force of wall w on particle p in the last evaluation.
   const Vec3& wall_force_on(std::size_t p, std::size_t w) const { return wall_f_[p * walls.size() + w]; }
@@ -118,6 +123,8 @@ class System {
   template <class Law>
   void wall_contacts(const Law& law);
   void refresh_neighbours();
+  Vec3 base_force(std::size_t i) const;
+  Vec3 base_torque(std::size_t i) const;
   void check_guards();
 
   NeighbourList neighbours_;
@@ -127,7 +134,12 @@ class System {
   std::vector<Vec3> wall_origin_at_build_;
   std::vector<Vec3> v_pred_, w_pred_;  // v + dt/2 f/m, w + dt/2 t/I with the previous step's loads
   std::vector<ContactHistory> history_;  // parallel to neighbours_.pairs()
+  // Each pair's force on i and torques on i and j, parallel to the pair list, where the gather pass or
+  // keep_pair_loads needs them (else empty); only touching pairs' slots are current.
   std::vector<Vec3> pair_f_, pair_ti_, pair_tj_;
+  // On one thread, loads reach the particles in one pass (evaluate_forces), with a scratch of one block of pairs.
+  bool one_pass_ = false;
+  std::vector<Vec3> block_f_, block_ti_, block_tj_;
   std::vector<std::uint8_t> touching_;
   std::vector<ContactHistory> wall_history_;  // [particle * n_walls + wall]
   std::vector<Vec3> wall_f_;
