@@ -25,10 +25,8 @@ constexpr bool has_contact_kernel = std::is_same_v<Law, HertzMindlinEDEM> || std
 // item by item in order; items that do not touch (touching[k] == 0, if given) are skipped, as the zeros
 // they would add change no sum. While consecutive items share their particle i, its sums stay in
 // registers: the same additions in the same order, without a store and a load between two of them.
-// A j at or above j_end belongs to another thread, which adds its share itself.
 void add_pair_loads(Particles& p, const Pair* pairs, const std::uint8_t* touching, const Vec3* f, const Vec3* ti,
-                    const Vec3* tj, std::size_t begin, std::size_t end, std::size_t offset = 0,
-                    std::size_t j_end = SIZE_MAX) {
+                    const Vec3* tj, std::size_t begin, std::size_t end, std::size_t offset = 0) {
   std::size_t k = begin;
   while (k < end) {
     const std::uint32_t i = pairs[k].i;
@@ -38,7 +36,6 @@ void add_pair_loads(Particles& p, const Pair* pairs, const std::uint8_t* touchin
       const std::uint32_t j = pairs[k].j;
       fi += f[k - offset];
       tti += ti[k - offset];
-      if (j >= j_end) continue;
       p.f[j] -= f[k - offset];
       p.t[j] += tj[k - offset];
     }
@@ -170,124 +167,49 @@ void System::sphere_contacts(const Law& law) {
                 sizeof(Pair) == 2 * sizeof(std::uint32_t));
   const auto& pairs = neighbours_.pairs();
   const std::size_t np = pairs.size();
-  Particles& p = particles;  // f and t sum the loads of the pairs (evaluate_forces)
-  const std::size_t n = p.size();
-  if (keep_pair_loads && pair_f_.size() != np) {
+  Particles& p = particles;  // on one thread, f and t sum the loads of the pairs (evaluate_forces)
+  // The loads go to arrays parallel to the pair list when the gather pass or keep_pair_loads needs them.
+  const bool full = keep_pair_loads || !one_pass_;
+  if (full && pair_f_.size() != np) {
     pair_f_.assign(np, Vec3::Zero());
     pair_ti_.assign(np, Vec3::Zero());
     pair_tj_.assign(np, Vec3::Zero());
   }
-  // One range of pairs per thread, cut again after every rebuild. Range r holds the pairs whose i lies
-  // in its particles [first[r], first[r + 1]); its tail starts at its first pair whose j lies beyond
-  // them (a cross pair).
-  const std::size_t R = parallel_worthwhile(n) ? static_cast<std::size_t>(omp_get_max_threads()) : 1;
-  if (range_begin_.size() != R + 1 || ranges_builds_ != neighbours_.builds() || range_begin_.back() != np ||
-      range_first_.back() != n) {
-    // Cut at about `size[r]` pairs each; a particle's i-side pairs stay together.
-    auto cut = [&](const std::vector<std::size_t>& size) {
-      range_begin_.assign(R + 1, np);
-      range_first_.assign(R + 1, n);
-      range_tail_.assign(R, 0);
-      tail_base_.assign(R + 1, 0);
-      range_begin_[0] = range_first_[0] = 0;
-      for (std::size_t r = 1; r < R; ++r) {
-        std::size_t k = std::min(np, range_begin_[r - 1] + size[r - 1]);
-        while (k > 0 && k < np && pairs[k].i == pairs[k - 1].i) ++k;
-        range_begin_[r] = k;
-        range_first_[r] = k < np ? pairs[k].i : n;
-      }
-      for (std::size_t r = 0; r < R; ++r) {
-        std::size_t k = range_begin_[r];
-        while (k < range_begin_[r + 1] && pairs[k].j < range_first_[r + 1]) ++k;
-        range_tail_[r] = k;
-        tail_base_[r + 1] = tail_base_[r] + (range_begin_[r + 1] - k);
-      }
-    };
-    // The tails run before the rest (and the last range has none): cut once evenly, then give each
-    // range its tail on top of an even share of the other pairs.
-    cut(std::vector<std::size_t>(R, (np + R - 1) / R));
-    std::vector<std::size_t> size(R);
-    const std::size_t share = (np - std::min(np, tail_base_[R])) / R;
-    for (std::size_t r = 0; r < R; ++r) size[r] = share + (range_begin_[r + 1] - range_tail_[r]);
-    cut(size);
-    ranges_builds_ = neighbours_.builds();
-    tail_f_.resize(tail_base_[R]);
-    tail_ti_.resize(tail_base_[R]);
-    tail_tj_.resize(tail_base_[R]);
-  }
-  constexpr std::size_t block = 256;
-  block_f_.resize(R * block);
-  block_ti_.resize(R * block);
-  block_tj_.resize(R * block);
   auto flat = [](auto* v) { return reinterpret_cast<double*>(v); };
-  const PairArrays arrays{reinterpret_cast<const std::uint32_t*>(pairs.data()), flat(p.x.data()), flat(p.v.data()),
-                          flat(p.w.data()), flat(v_pred_.data()), flat(w_pred_.data()), p.radius.data(),
-                          p.inv_mass.data(), p.material.data(), materials.pair_table(),
-                          static_cast<std::size_t>(materials.size()), reinterpret_cast<double*>(history_.data()),
-                          touching_.data(), nullptr, nullptr, nullptr, settings.dt, law.tensile};
-  // The law on pairs [b, e) (the Hertz-Mindlin laws on SIMD batches, contact/contact_kernel.hpp, any other
-  // law pair by pair: the same bits), its loads of pair k at f[k - offset], ti[...], tj[...].
-  auto evaluate = [&](std::size_t b, std::size_t e, Vec3* f, Vec3* ti, Vec3* tj, std::size_t offset) {
-    PairArrays a = arrays;
-    a.f = flat(f);
-    a.t_i = flat(ti);
-    a.t_j = flat(tj);
-    a.out_begin = offset;
+  PairArrays a{reinterpret_cast<const std::uint32_t*>(pairs.data()), flat(p.x.data()), flat(p.v.data()),
+               flat(p.w.data()), flat(v_pred_.data()), flat(w_pred_.data()), p.radius.data(), p.inv_mass.data(),
+               p.material.data(), materials.pair_table(), static_cast<std::size_t>(materials.size()),
+               reinterpret_cast<double*>(history_.data()), touching_.data(), flat(pair_f_.data()),
+               flat(pair_ti_.data()), flat(pair_tj_.data()), settings.dt, law.tensile};
+  // The Hertz-Mindlin laws on SIMD batches (contact/contact_kernel.hpp), any other law pair by pair; the
+  // two give the same bits. No pair's result depends on another's.
+  auto pass = [&](std::size_t begin, std::size_t end) {
     if constexpr (has_contact_kernel<Law>)
-      default_contact_kernel(Law::spring).run(a, b, e);
+      default_contact_kernel(Law::spring).run(a, begin, end);
     else
-      scalar_contact_pass(law, a, b, e);
+      scalar_contact_pass(law, a, begin, end);
   };
-  // Where the loads of range r's tail are kept: the kept arrays, or the range's part of the tail arrays.
-  struct Loads {
-    Vec3 *f, *ti, *tj;
-    std::size_t offset;
-  };
-  auto tail_loads = [&](std::size_t r) -> Loads {
-    if (keep_pair_loads) return {pair_f_.data(), pair_ti_.data(), pair_tj_.data(), 0};
-    return {tail_f_.data() + tail_base_[r], tail_ti_.data() + tail_base_[r], tail_tj_.data() + tail_base_[r],
-            range_tail_[r]};
-  };
-  // Every particle receives its pairs in pair order. First each range evaluates its tail (and keeps its
-  // loads): then the cross pairs' loads on the particles of later ranges are known. Then each range adds
-  // the cross pairs of the ranges before it to its particles (they come first in pair order), and its own
-  // pairs block by block, evaluated just before and still in cache (the tail's from where they are kept),
-  // leaving the j side of its cross pairs to the range that holds that j.
-  auto evaluate_tail = [&](std::size_t r) {
-    const Loads t = tail_loads(r);
-    evaluate(range_tail_[r], range_begin_[r + 1], t.f, t.ti, t.tj, t.offset);
-  };
-  auto add_range = [&](std::size_t r) {
-    const std::size_t lo = range_first_[r], hi = range_first_[r + 1];
-    for (std::size_t q = 0; q < r; ++q) {
-      const Loads t = tail_loads(q);
-      for (std::size_t k = range_tail_[q]; k < range_begin_[q + 1]; ++k) {
-        const std::uint32_t j = pairs[k].j;
-        if (j < lo || j >= hi || !touching_[k]) continue;
-        p.f[j] -= t.f[k - t.offset];
-        p.t[j] += t.tj[k - t.offset];
-      }
-    }
-    Vec3* bf = keep_pair_loads ? pair_f_.data() : block_f_.data() + r * block;
-    Vec3* bti = keep_pair_loads ? pair_ti_.data() : block_ti_.data() + r * block;
-    Vec3* btj = keep_pair_loads ? pair_tj_.data() : block_tj_.data() + r * block;
-    for (std::size_t b = range_begin_[r]; b < range_tail_[r]; b += block) {
-      const std::size_t e = std::min(range_tail_[r], b + block);
-      const std::size_t offset = keep_pair_loads ? 0 : b;
-      evaluate(b, e, bf, bti, btj, offset);
-      add_pair_loads(p, pairs.data(), touching_.data(), bf, bti, btj, b, e, offset);
-    }
-    const Loads t = tail_loads(r);
-    add_pair_loads(p, pairs.data(), touching_.data(), t.f, t.ti, t.tj, range_tail_[r], range_begin_[r + 1], t.offset,
-                   hi);
-  };
-  if (R == 1) return add_range(0);  // no tail: nothing beyond the particles of the only range
-#pragma omp parallel num_threads(static_cast<int>(R))
-  {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(omp_get_num_threads());
-    for (std::size_t r = t; r < R; r += T) evaluate_tail(r);
-#pragma omp barrier
-    for (std::size_t r = t; r < R; r += T) add_range(r);
+  // Over threads: each takes one contiguous block of pairs, and the gather pass adds them up.
+  if (!one_pass_) return in_thread_blocks(np, pass);
+  // On one thread: block by block, each block's loads added to its particles while they are still in
+  // cache, in pair order (see evaluate_forces); unless they are kept, into a scratch of one block.
+  constexpr std::size_t block = 256;
+  if (!full) {
+    block_f_.resize(block);
+    block_ti_.resize(block);
+    block_tj_.resize(block);
+    a.f = flat(block_f_.data());
+    a.t_i = flat(block_ti_.data());
+    a.t_j = flat(block_tj_.data());
+  }
+  const Vec3* f = full ? pair_f_.data() : block_f_.data();
+  const Vec3* ti = full ? pair_ti_.data() : block_ti_.data();
+  const Vec3* tj = full ? pair_tj_.data() : block_tj_.data();
+  for (std::size_t b = 0; b < np; b += block) {
+    const std::size_t e = std::min(np, b + block);
+    a.out_begin = full ? 0 : b;
+    pass(b, e);
+    add_pair_loads(p, pairs.data(), touching_.data(), f, ti, tj, b, e, a.out_begin);
   }
 }
 
@@ -394,10 +316,11 @@ void System::evaluate_forces() {
   v_pred_.resize(n);
   w_pred_.resize(n);
   const double h = 0.5 * settings.dt;
-  // Each particle sums the loads of its pairs, then of its bonds, in increasing order, in f and t (the
-  // contact pass adds each block of pairs as it evaluates it, on one range of pairs per thread), and the
-  // wall pass adds that sum to the base loads. The same additions in the same order on any number of
-  // threads: the same bits.
+  // Each particle sums the loads of its pairs, then of its bonds, in increasing order, in f and t, and
+  // the wall pass adds that sum to the base loads. On one thread the contact pass adds each block of
+  // pairs as it evaluates it, and the bonds follow one by one; over threads a gather pass adds them per
+  // particle. The same additions in the same order either way: the same bits on any number of threads.
+  one_pass_ = !parallel_worthwhile(n);
   for_each_index(n, [&](std::size_t i) {
     const bool free = p.motion[i] == Motion::free;
     v_pred_[i] = free ? Vec3(p.v[i] + h * p.inv_mass[i] * p.f[i]) : p.v[i];
@@ -412,16 +335,30 @@ void System::evaluate_forces() {
   }
   update_bonds(bonds, p, settings.dt, time, bond_out_);
 
-  // The bonds' loads: on one thread bond by bond, else gathered by each particle over its bonds.
-  if (!parallel_worthwhile(n)) {
+  if (one_pass_) {
     add_pair_loads(p, bonds.pair.data(), nullptr, bond_out_.f_i.data(), bond_out_.t_i.data(), bond_out_.t_j.data(), 0,
                    bonds.size());
-  } else if (bonds.size() > 0) {
-    const Incidence& inc = bonds.incidence;
+  } else {
+    // The gather pass: each particle sums its pairs, then its bonds, in increasing order.
+    const auto& pairs = neighbours_.pairs();
+    const Incidence& inc = neighbours_.incidence();
+    const Incidence& binc = bonds.incidence;
+    const bool have_bonds = bonds.size() > 0;
     for_each_index(n, [&](std::size_t i) {
-      Vec3 f = p.f[i], t = p.t[i];
+      Vec3 f = Vec3::Zero(), t = Vec3::Zero();
       for (std::uint32_t e = inc.start[i]; e < inc.start[i + 1]; ++e) {
         const std::uint32_t k = inc.pair[e];
+        if (!touching_[k]) continue;  // its slot may hold the loads of an earlier contact
+        if (pairs[k].i == i) {
+          f += pair_f_[k];
+          t += pair_ti_[k];
+        } else {
+          f -= pair_f_[k];
+          t += pair_tj_[k];
+        }
+      }
+      for (std::uint32_t e = binc.start[i]; e < binc.start[i + 1] && have_bonds; ++e) {
+        const std::uint32_t k = binc.pair[e];
         if (bonds.pair[k].i == i) {
           f += bond_out_.f_i[k];
           t += bond_out_.t_i[k];

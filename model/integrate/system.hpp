@@ -2,10 +2,11 @@
 // A DEM system: particles, walls, bonds, one contact law, and the velocity-Verlet step.
 //
 // Force evaluation needs no atomics and gives the same bits for any thread count: every particle sums
-// the loads of its pairs, then of its bonds, in increasing order. Each thread takes one range of the
-// sorted pair list and adds each block of pairs to its particles as soon as it is evaluated (see
-// System::sphere_contacts). Contact histories live in a flat array parallel to the sorted neighbour list
-// and are carried across rebuilds by their (i, j) key.
+// the loads of its pairs, then of its bonds, in increasing order. Over threads, pass 1 evaluates every
+// neighbour pair (and every bond) into per-pair arrays and pass 2 gathers them per particle; on one
+// thread, each block of pairs is added to its particles as soon as it is evaluated. Contact histories
+// live in a flat array parallel to the sorted neighbour list and are carried across rebuilds by their
+// (i, j) key.
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -133,15 +134,11 @@ class System {
   std::vector<Vec3> wall_origin_at_build_;
   std::vector<Vec3> v_pred_, w_pred_;  // v + dt/2 f/m, w + dt/2 t/I with the previous step's loads
   std::vector<ContactHistory> history_;  // parallel to neighbours_.pairs()
-  // Each pair's force on i and torques on i and j, parallel to the pair list, with keep_pair_loads (else
-  // empty); only touching pairs' slots are current.
+  // Each pair's force on i and torques on i and j, parallel to the pair list, where the gather pass or
+  // keep_pair_loads needs them (else empty); only touching pairs' slots are current.
   std::vector<Vec3> pair_f_, pair_ti_, pair_tj_;
-  // The contact pass's ranges of pairs, one per thread (sphere_contacts), cut at neighbour build
-  // ranges_builds_: their first pair, first particle and tail, and the loads of the tails; each
-  // range's scratch of one block of pairs.
-  std::vector<std::size_t> range_begin_, range_first_, range_tail_, tail_base_;
-  std::uint64_t ranges_builds_ = 0;
-  std::vector<Vec3> tail_f_, tail_ti_, tail_tj_;
+  // On one thread, loads reach the particles in one pass (evaluate_forces), with a scratch of one block of pairs.
+  bool one_pass_ = false;
   std::vector<Vec3> block_f_, block_ti_, block_tj_;
   std::vector<std::uint8_t> touching_;
   std::vector<ContactHistory> wall_history_;  // [particle * n_walls + wall]

@@ -304,6 +304,7 @@ struct StateCodec {
     n.previous_ = r.vec<Pair>();
     n.x_at_build_ = r.vec<Vec3>();
     n.builds_ = r.pod<std::uint64_t>();
+    n.incidence_.build(n.pairs_, p.size());
     s.wall_cand_start_ = r.vec<std::uint32_t>();
     s.wall_cand_ = r.vec<std::uint32_t>();
     s.wall_origin_at_build_ = r.vec<Vec3>();

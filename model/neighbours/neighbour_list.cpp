@@ -100,6 +100,7 @@ bool NeighbourList::update(const std::vector<Vec3>& x, const std::vector<double>
   if (!need) return false;
   previous_.swap(pairs_);
   pairs_ = find_pairs(x, radius, skin);
+  incidence_.build(pairs_, x.size());
   x_at_build_ = x;
   ++builds_;
   return true;

@@ -43,11 +43,13 @@ class NeighbourList {
   const std::vector<Pair>& pairs() const { return pairs_; }
   // The list before the last rebuild (to carry per-pair history across it).
   const std::vector<Pair>& previous_pairs() const { return previous_; }
+  const Incidence& incidence() const { return incidence_; }
   std::uint64_t builds() const { return builds_; }
 
  private:
   friend struct io::StateCodec;
   std::vector<Pair> pairs_, previous_;
+  Incidence incidence_;
   std::vector<Vec3> x_at_build_;
   std::uint64_t builds_ = 0;
 };
