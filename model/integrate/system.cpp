@@ -169,12 +169,16 @@ void System::sphere_contacts(const Law& law) {
   const std::size_t np = pairs.size();
   Particles& p = particles;  // on one thread, f and t sum the loads of the pairs (evaluate_forces)
   // The loads go to arrays parallel to the pair list when the gather pass or keep_pair_loads needs them.
+  // The pass writes the touching pairs' slots and clears those of contacts that just ended, so the slots
+  // of pairs apart hold zeros (the gather relies on it) if they were zero when the pass started writing
+  // them: after a rebuild, and after steps that did not write them.
   const bool full = keep_pair_loads || !one_pass_;
-  if (full && pair_f_.size() != np) {
+  if (full && (pair_f_.size() != np || !pair_slots_zero_apart_)) {
     pair_f_.assign(np, Vec3::Zero());
     pair_ti_.assign(np, Vec3::Zero());
     pair_tj_.assign(np, Vec3::Zero());
   }
+  pair_slots_zero_apart_ = full;
   auto flat = [](auto* v) { return reinterpret_cast<double*>(v); };
   PairArrays a{reinterpret_cast<const std::uint32_t*>(pairs.data()), flat(p.x.data()), flat(p.v.data()),
                flat(p.w.data()), flat(v_pred_.data()), flat(w_pred_.data()), p.radius.data(), p.inv_mass.data(),
@@ -295,8 +299,10 @@ void System::wall_contacts(const Law& law) {
   // Each particle adds the base loads to the sum of its pairs and bonds (evaluate_forces), then its
   // touches' loads in candidate order.
   for_each_index(p.size(), [&](std::size_t i) {
-    p.f[i] = base_force(i) + p.f[i];
-    p.t[i] = base_torque(i) + p.t[i];
+    if (one_pass_) {  // the gather pass has added them
+      p.f[i] = base_force(i) + p.f[i];
+      p.t[i] = base_torque(i) + p.t[i];
+    }
     for (std::uint32_t e = wall_cand_start_[i]; e < wall_cand_start_[i + 1]; ++e) {
       const std::size_t slot = i * nw + wall_cand_[e];
       if (!wall_touching_[slot]) continue;
@@ -316,10 +322,11 @@ void System::evaluate_forces() {
   v_pred_.resize(n);
   w_pred_.resize(n);
   const double h = 0.5 * settings.dt;
-  // Each particle sums the loads of its pairs, then of its bonds, in increasing order, in f and t, and
-  // the wall pass adds that sum to the base loads. On one thread the contact pass adds each block of
-  // pairs as it evaluates it, and the bonds follow one by one; over threads a gather pass adds them per
-  // particle. The same additions in the same order either way: the same bits on any number of threads.
+  // Each particle sums the loads of its pairs, then of its bonds, in increasing order, and adds that sum
+  // to the base loads. On one thread the contact pass adds each block of pairs to f and t as it
+  // evaluates it, the bonds follow one by one, and the wall pass adds the base loads; over threads a
+  // gather pass does it per particle. The same additions in the same order either way: the same bits on
+  // any number of threads.
   one_pass_ = !parallel_worthwhile(n);
   for_each_index(n, [&](std::size_t i) {
     const bool free = p.motion[i] == Motion::free;
@@ -331,7 +338,14 @@ void System::evaluate_forces() {
   if (settings.particle_contacts) {
     std::visit([&](const auto& l) { sphere_contacts(l); }, law);
   } else {
-    std::fill(touching_.begin(), touching_.end(), 0);  // no pair touches (its loads are not read)
+    std::fill(touching_.begin(), touching_.end(), 0);  // no pair touches
+    pair_slots_zero_apart_ = keep_pair_loads || !one_pass_;
+    if (pair_slots_zero_apart_) {  // the gather reads them
+      const std::size_t np = neighbours_.pairs().size();
+      pair_f_.assign(np, Vec3::Zero());
+      pair_ti_.assign(np, Vec3::Zero());
+      pair_tj_.assign(np, Vec3::Zero());
+    }
   }
   update_bonds(bonds, p, settings.dt, time, bond_out_);
 
@@ -348,7 +362,6 @@ void System::evaluate_forces() {
       Vec3 f = Vec3::Zero(), t = Vec3::Zero();
       for (std::uint32_t e = inc.start[i]; e < inc.start[i + 1]; ++e) {
         const std::uint32_t k = inc.pair[e];
-        if (!touching_[k]) continue;  // its slot may hold the loads of an earlier contact
         if (pairs[k].i == i) {
           f += pair_f_[k];
           t += pair_ti_[k];
@@ -367,8 +380,8 @@ void System::evaluate_forces() {
           t += bond_out_.t_j[k];
         }
       }
-      p.f[i] = f;
-      p.t[i] = t;
+      p.f[i] = base_force(i) + f;
+      p.t[i] = base_torque(i) + t;
     });
   }
 

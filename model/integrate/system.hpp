@@ -135,10 +135,11 @@ class System {
   std::vector<Vec3> v_pred_, w_pred_;  // v + dt/2 f/m, w + dt/2 t/I with the previous step's loads
   std::vector<ContactHistory> history_;  // parallel to neighbours_.pairs()
   // Each pair's force on i and torques on i and j, parallel to the pair list, where the gather pass or
-  // keep_pair_loads needs them (else empty); only touching pairs' slots are current.
+  // keep_pair_loads needs them (else empty or stale).
   std::vector<Vec3> pair_f_, pair_ti_, pair_tj_;
   // On one thread, loads reach the particles in one pass (evaluate_forces), with a scratch of one block of pairs.
   bool one_pass_ = false;
+  bool pair_slots_zero_apart_ = false;  // pair_f_, pair_ti_, pair_tj_ hold zeros for every pair apart
   std::vector<Vec3> block_f_, block_ti_, block_tj_;
   std::vector<std::uint8_t> touching_;
   std::vector<ContactHistory> wall_history_;  // [particle * n_walls + wall]
