@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -98,17 +99,26 @@ void System::refresh_neighbours() {
   for (std::size_t w = 0; w < walls.size() && !walls_new; ++w)
     wall_motion = std::max(wall_motion, (walls[w].origin - wall_origin_at_build_[w]).norm());
   if (!neighbours_.update(particles.x, particles.radius, walls_new, wall_motion)) return;
-  // Wall candidates: every wall within radius + skin of the particle now.
   const Particles& p = particles;
+  // Wall candidates: every wall within radius + skin of the particle now, found per particle over the
+  // threads (one bit per wall), then listed in particle and wall order.
+  wall_cand_mask_.resize(p.size());
+  for_each_index(p.size(), [&](std::size_t i) {
+    std::uint32_t mask = 0;
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      WallTouch t;
+      if (touch(walls[w], p.x[i], p.radius[i] + settings.skin, t)) mask |= std::uint32_t{1} << w;
+    }
+    wall_cand_mask_[i] = mask;
+  });
   wall_cand_start_.assign(p.size() + 1, 0);
   wall_cand_.clear();
   for (std::size_t i = 0; i < p.size(); ++i) {
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-      WallTouch t;
-      if (touch(walls[w], p.x[i], p.radius[i] + settings.skin, t)) wall_cand_.push_back(static_cast<std::uint32_t>(w));
-    }
+    for (std::uint32_t m = wall_cand_mask_[i]; m != 0; m &= m - 1)
+      wall_cand_.push_back(static_cast<std::uint32_t>(std::countr_zero(m)));
     wall_cand_start_[i + 1] = static_cast<std::uint32_t>(wall_cand_.size());
   }
+  index_wall_candidates();
   // Wall contacts are evaluated for candidates only; every other slot must hold no contact (it cannot
   // touch before the next rebuild), so clear any that a wall leaving the candidates left behind.
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -132,19 +142,34 @@ void System::refresh_neighbours() {
   // The touching flags go with it: a pair not touching holds zeros (sphere_contacts relies on that).
   std::vector<ContactHistory> carried(fresh.size());
   std::vector<std::uint8_t> carried_touching(fresh.size(), 0);
-  std::size_t a = 0;
-  for (std::size_t b = 0; b < fresh.size(); ++b) {
-    while (a < old_pairs.size() && old_pairs[a] < fresh[b]) ++a;
-    if (a < old_pairs.size() && old_pairs[a] == fresh[b]) {
-      carried[b] = history_[a];
-      carried_touching[b] = touching_[a];
+  in_thread_blocks(fresh.size(), [&](std::size_t begin, std::size_t end) {
+    if (begin == end) return;
+    std::size_t a = std::lower_bound(old_pairs.begin(), old_pairs.end(), fresh[begin]) - old_pairs.begin();
+    for (std::size_t b = begin; b < end; ++b) {
+      while (a < old_pairs.size() && old_pairs[a] < fresh[b]) ++a;
+      if (a < old_pairs.size() && old_pairs[a] == fresh[b]) {
+        carried[b] = history_[a];
+        carried_touching[b] = touching_[a];
+      }
     }
-  }
+  });
   history_ = std::move(carried);
   touching_ = std::move(carried_touching);
   pair_f_.clear();  // sized again where they are needed (sphere_contacts)
   pair_ti_.clear();
   pair_tj_.clear();
+}
+
+void System::index_wall_candidates() {
+  const auto& st = wall_cand_start_;
+  if (st.empty() && wall_cand_.empty()) return wall_cand_particle_.clear();  // not built yet
+  if (st.empty() || st.front() != 0 || st.back() != wall_cand_.size() || !std::is_sorted(st.begin(), st.end()))
+    throw std::runtime_error("wall candidates: the row starts do not index the " + std::to_string(wall_cand_.size()) +
+                             " entries");
+  wall_cand_particle_.resize(wall_cand_.size());
+  for (std::size_t i = 0; i + 1 < wall_cand_start_.size(); ++i)
+    std::fill(wall_cand_particle_.begin() + wall_cand_start_[i], wall_cand_particle_.begin() + wall_cand_start_[i + 1],
+              static_cast<std::uint32_t>(i));
 }
 
 // The loads that do not come from contacts: gravity, the constant external loads, the background damping.
@@ -174,9 +199,10 @@ void System::sphere_contacts(const Law& law) {
   // them: after a rebuild, and after steps that did not write them.
   const bool full = keep_pair_loads || !one_pass_;
   if (full && (pair_f_.size() != np || !pair_slots_zero_apart_)) {
-    pair_f_.assign(np, Vec3::Zero());
-    pair_ti_.assign(np, Vec3::Zero());
-    pair_tj_.assign(np, Vec3::Zero());
+    pair_f_.resize(np);
+    pair_ti_.resize(np);
+    pair_tj_.resize(np);
+    for_each_index(np, [&](std::size_t k) { pair_f_[k] = pair_ti_[k] = pair_tj_[k] = Vec3::Zero(); });
   }
   pair_slots_zero_apart_ = full;
   auto flat = [](auto* v) { return reinterpret_cast<double*>(v); };
@@ -267,14 +293,16 @@ void System::wall_contacts(const Law& law) {
 
   // The law on the touches: the Hertz-Mindlin laws on SIMD batches (contact/contact_kernel.hpp), any
   // other law touch by touch; the same bits either way, on any thread count.
+  // Listed over the candidate entries (in particle and candidate order), not over every particle.
   wall_touch_slot_.clear();
   wall_touch_entry_.clear();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t e = wall_cand_start_[i]; e < wall_cand_start_[i + 1]; ++e)
-      if (wall_touching_[i * nw + wall_cand_[e]]) {
-        wall_touch_slot_.push_back(static_cast<std::uint32_t>(i * nw + wall_cand_[e]));
-        wall_touch_entry_.push_back(e);
-      }
+  for (std::uint32_t e = 0; e < wall_cand_.size(); ++e) {
+    const std::uint32_t slot = wall_cand_particle_[e] * static_cast<std::uint32_t>(nw) + wall_cand_[e];
+    if (wall_touching_[slot]) {
+      wall_touch_slot_.push_back(slot);
+      wall_touch_entry_.push_back(e);
+    }
+  }
   wall_velocity_.resize(nw);
   wall_material_.resize(nw);
   for (std::size_t w = 0; w < nw; ++w) {
@@ -386,10 +414,9 @@ void System::evaluate_forces() {
   }
 
   std::visit([&](const auto& l) { wall_contacts(l); }, law);
+  // Each wall sums its touches in particle order (the slots of the other candidates hold zeros).
   for (std::size_t w = 0; w < walls.size(); ++w) walls[w].force = Vec3::Zero();
-  for (std::size_t i = 0; i < n; ++i)  // in particle order, as before: non-candidate slots are zero
-    for (std::uint32_t e = wall_cand_start_[i]; e < wall_cand_start_[i + 1]; ++e)
-      walls[wall_cand_[e]].force -= wall_f_[i * walls.size() + wall_cand_[e]];
+  for (const std::uint32_t slot : wall_touch_slot_) walls[slot % walls.size()].force -= wall_f_[slot];
 }
 
 void System::step() {

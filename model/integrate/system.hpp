@@ -123,6 +123,7 @@ class System {
   template <class Law>
   void wall_contacts(const Law& law);
   void refresh_neighbours();
+  void index_wall_candidates();  // wall_cand_particle_ from wall_cand_start_
   Vec3 base_force(std::size_t i) const;
   Vec3 base_torque(std::size_t i) const;
   void check_guards();
@@ -131,6 +132,9 @@ class System {
   // Walls each particle may touch before the next rebuild (compressed rows), and the wall origins at
   // the last build: a wall that moves uses up skin like a particle that moves.
   std::vector<std::uint32_t> wall_cand_start_, wall_cand_;
+  std::vector<std::uint32_t> wall_cand_particle_;  // the particle of each candidate entry
+  std::vector<std::uint32_t> wall_cand_mask_;      // scratch of a rebuild: bit w set if wall w is a candidate
+  static_assert(max_walls <= 32, "one bit per wall in wall_cand_mask_");
   std::vector<Vec3> wall_origin_at_build_;
   std::vector<Vec3> v_pred_, w_pred_;  // v + dt/2 f/m, w + dt/2 t/I with the previous step's loads
   std::vector<ContactHistory> history_;  // parallel to neighbours_.pairs()

@@ -307,6 +307,7 @@ struct StateCodec {
     n.incidence_.build(n.pairs_, p.size());
     s.wall_cand_start_ = r.vec<std::uint32_t>();
     s.wall_cand_ = r.vec<std::uint32_t>();
+    s.index_wall_candidates();
     s.wall_origin_at_build_ = r.vec<Vec3>();
     s.history_ = r.vec<ContactHistory>();
     s.pair_f_ = r.vec<Vec3>();

@@ -3,6 +3,7 @@
 #include "core/parallel.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 
@@ -95,7 +96,11 @@ bool NeighbourList::update(const std::vector<Vec3>& x, const std::vector<double>
   bool need = force || x_at_build_.size() != x.size() || other_motion >= 0.5 * skin;
   if (!need) {
     const double limit = 0.5 * skin - other_motion, limit2 = limit * limit;
-    for (std::size_t i = 0; i < x.size() && !need; ++i) need = (x[i] - x_at_build_[i]).squaredNorm() > limit2;
+    std::atomic<bool> moved{false};  // any particle beyond the limit: the same answer on any thread count
+    for_each_index(x.size(), [&](std::size_t i) {
+      if ((x[i] - x_at_build_[i]).squaredNorm() > limit2) moved.store(true, std::memory_order_relaxed);
+    });
+    need = moved.load();
   }
   if (!need) return false;
   previous_.swap(pairs_);
