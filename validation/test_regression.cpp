@@ -64,6 +64,11 @@ TEST_CASE("a checkpointed, reloaded and continued shear test gives the same bits
   INFO("geometry.disk_face = " << face);
   cfg.box.disk_face = face;
   cfg.box.disk_sphere_radius = cfg.box.radius_min;
+  // A step that does not divide the record interval: the records after the resume fall where they
+  // would have (kills a resume that recounts the record times from the restart).
+  const double step_factor = GENERATE(1.0, 1.3);
+  INFO("protocol.test_dt = " << step_factor << " x dt");
+  if (step_factor != 1.0) cfg.box.test_dt = step_factor * cfg.box.dt;
   const dem::Sample s = dem::prepare_sample(cfg.box);
   const dem::ShearResult r = dem::run_shear_test(s, cfg.box, cfg.normal_loads.at(0));
   const std::string file = (std::filesystem::temp_directory_path() / ("shearbox_checkpoint." + std::to_string(getpid()) + ".state")).string();

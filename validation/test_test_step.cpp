@@ -53,6 +53,21 @@ TEST_CASE("protocol.test_dt: the test's own step, the sample's untouched", "[val
     CHECK(b.result.mean_normal_force_N == Approx(load).epsilon(2e-2));  // the load is still held
   }
 
+  SECTION("a step that does not divide the record interval: the records still fall at its displacements") {
+    // Kills: records every llround(record_interval / test_dt) steps, which drift from the interval's
+    // times by that rounding (here 77 steps of 1.3e-5 s for 1e-3 s: +0.1 %, 0.15 ms by the last
+    // record) and so shift the peak's window and the last record's displacement with the step.
+    ShearBoxConfig odd = base;
+    odd.test_dt = 1.3 * base.dt;
+    const ShearResult r = run_shear_test(sample, odd, load);
+    REQUIRE(r.records.size() == ref.records.size());
+    for (std::size_t k = 0; k < r.records.size(); ++k) {
+      CHECK(std::abs(r.records[k].time_s - ref.records[k].time_s) <= 0.5 * odd.test_dt * (1 + 1e-9));
+      CHECK(std::abs(r.records[k].shear_displacement_m - ref.records[k].shear_displacement_m) <=
+            0.5 * odd.test_dt * base.shear_speed * (1 + 1e-9));
+    }
+  }
+
   SECTION("a test_dt beyond 0.2 x the Rayleigh time is refused, naming the key") {
     ShearBoxConfig big = base;
     big.test_dt = 1e-3;

@@ -625,7 +625,16 @@ void continue_shear_test(ShearTestState& st, const ShearBoxConfig& given, const 
   if (st.phase != ShearTestState::Phase::shear) return;
 
   const auto steps = static_cast<std::uint64_t>(std::llround(c.shear_distance / c.shear_speed / dt));
-  const auto every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(c.record_interval / dt)));
+  // Record j falls on the step nearest to the time j × record_interval, so every step and speed records
+  // the curve at the same displacements (a fixed count of steps per record would drift from them by the
+  // rounding of record_interval / dt, and the last record by up to one interval). Where the interval is
+  // a whole number of steps, this is every that many steps.
+  auto record_step = [&](std::uint64_t j) {
+    return static_cast<std::uint64_t>(std::llround(double(j) * c.record_interval / dt));
+  };
+  std::uint64_t next_record = static_cast<std::uint64_t>(double(st.step) * dt / c.record_interval);
+  while (next_record > 0 && record_step(next_record - 1) >= st.step) --next_record;
+  while (record_step(next_record) < st.step) ++next_record;
   const auto snap_every =
       hooks.snapshot && hooks.snapshot_interval > 0.0
           ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(hooks.snapshot_interval / dt)))
@@ -638,7 +647,8 @@ void continue_shear_test(ShearTestState& st, const ShearBoxConfig& given, const 
     const Vec3 disk_force = disk.force(s);
     st.normal_sum += disk_force.z();
     if (snap_every && k % snap_every == 0) hooks.snapshot(s, s.time - st.t_start);
-    if (k % every == 0) {
+    if (k == record_step(next_record)) {
+      while (record_step(next_record) <= k) ++next_record;  // an interval below one step records every step
       ShearRecord r{};
       const Wall &ur = s.walls[rig::upper_ring], &um = s.walls[rig::upper_rim], &d = s.walls[rig::disk];
       r.time_s = s.time - st.t_start;
@@ -677,7 +687,7 @@ void continue_shear_test(ShearTestState& st, const ShearBoxConfig& given, const 
       }
       res.max_escaped = std::max(res.max_escaped, r.escaped);
       res.records.push_back(r);
-      if (k % (every * 20) == 0) report("shear", double(k) / double(steps), t0, k - first);
+      if (res.records.size() % 20 == 1) report("shear", double(k) / double(steps), t0, k - first);
     }
   }
   res.mean_normal_force_N = st.normal_sum / double(steps + 1);
