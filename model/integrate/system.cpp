@@ -416,7 +416,8 @@ void System::evaluate_forces() {
   std::visit([&](const auto& l) { wall_contacts(l); }, law);
   // Each wall sums its touches in particle order (the slots of the other candidates hold zeros).
   for (std::size_t w = 0; w < walls.size(); ++w) walls[w].force = Vec3::Zero();
-  for (const std::uint32_t slot : wall_touch_slot_) walls[slot % walls.size()].force -= wall_f_[slot];
+  for (std::size_t t = 0; t < wall_touch_slot_.size(); ++t)
+    walls[wall_cand_[wall_touch_entry_[t]]].force -= wall_f_[wall_touch_slot_[t]];
 }
 
 void System::step() {

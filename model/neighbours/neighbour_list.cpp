@@ -97,8 +97,10 @@ bool NeighbourList::update(const std::vector<Vec3>& x, const std::vector<double>
   if (!need) {
     const double limit = 0.5 * skin - other_motion, limit2 = limit * limit;
     std::atomic<bool> moved{false};  // any particle beyond the limit: the same answer on any thread count
-    for_each_index(x.size(), [&](std::size_t i) {
-      if ((x[i] - x_at_build_[i]).squaredNorm() > limit2) moved.store(true, std::memory_order_relaxed);
+    in_thread_blocks(x.size(), [&](std::size_t begin, std::size_t end) {
+      bool mine = false;
+      for (std::size_t i = begin; i < end && !mine; ++i) mine = (x[i] - x_at_build_[i]).squaredNorm() > limit2;
+      if (mine) moved.store(true, std::memory_order_relaxed);
     });
     need = moved.load();
   }
