@@ -25,6 +25,7 @@ discover_tests(validation_tests validation_cases "[validation]~[synthetic]~[twin
 # The fast protocol's equivalence gate (docs/benchmarks.md): minutes each, so in the nightly tier.
 discover_tests(validation_tests protocol_equivalence_cases "[fast_protocol]" validation equivalence nightly)
 discovered_test_cost(protocol_equivalence_cases "fast protocol: the paper's specimen at 400 and 600 N" 200)
+discovered_test_cost(protocol_equivalence_cases "fast protocol: paired peaks and gradients on 24 packings of the reduced specimen" 150)
 # The synthetic-truth calibration (docs/calibration.md): the longest validation test, on its own with its time limit.
 add_test(NAME "calibration: synthetic truth recovered from DEM curves"
          COMMAND validation_tests "[synthetic]" --durations yes)
@@ -35,16 +36,12 @@ set_tests_properties("calibration: synthetic truth recovered from DEM curves" PR
 # clean draw (1 of 5) and one fits 13 of 19 parameters within 20 % (docs/diagnosis.md, a threshold for
 # eight packings), so it is not part of the default test set, unchanged, until it passes on any seed:
 #   cmake -S . -B build -DSHEARBOX_BLOCKED_GATES=ON && ctest --test-dir build -L twin --output-on-failure
-option(SHEARBOX_BLOCKED_GATES "Register the gated tests that do not pass yet (the diagnosis' twin experiments, the fast protocol's bias)" OFF)
+option(SHEARBOX_BLOCKED_GATES "Register the gated tests that do not pass yet (the diagnosis' twin experiments)" OFF)
 if(SHEARBOX_BLOCKED_GATES)
   add_test(NAME "diagnose: twin experiments find the hidden effect"
            COMMAND validation_tests "[twin]" --durations yes)
   set_tests_properties("diagnose: twin experiments find the hidden effect" PROPERTIES
                        LABELS "validation;twin;nightly" TIMEOUT 3000)
-  # The fast protocol's third condition (docs/benchmarks.md: a bias of -0.09 % resolved at 2.4 se).
-  add_test(NAME "fast protocol: no resolved bias of the peaks" COMMAND validation_tests "[fast_protocol_bias]")
-  set_tests_properties("fast protocol: no resolved bias of the peaks" PROPERTIES
-                       LABELS "validation;equivalence;nightly" TIMEOUT 1800)
 endif()
 discover_tests(validation_tests regression_cases "[regression]" regression fast)
 discovered_test_cost(regression_cases "golden shear-box time series" 100)

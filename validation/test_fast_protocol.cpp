@@ -1,9 +1,10 @@
 // The fast protocol's equivalence gate (docs/benchmarks.md, the fast protocol): the same settled
 // packings sheared with protocol.profile = "paper" and = "fast"; the paired differences of the peak and
 // of the initial gradient must be those of one experiment, not of two.
-//   reduced specimen: 8 packings x its 3 loads; the mean paired difference of the peaks within +-2 %
-//   and within two standard errors of zero (not met: the case of its own below), the mean of the
-//   gradients' within +-5 %;
+//   reduced specimen: 24 packings x its 3 loads; the mean paired difference of the peaks within +-2 %
+//   and within two standard errors of zero, the mean of the gradients' within +-5 % (24 packings, not
+//   the 8 asked for at least: one block of 8 resolves a shift of -0.04 % that 72 pairs do not, as its
+//   pairs happen to scatter little: docs/benchmarks.md, the fast protocol);
 //   the paper's specimen (the default configuration), one packing at 400 and 600 N: peak within +-2 %,
 //   gradient +-5 %.
 #include <catch2/catch.hpp>
@@ -70,7 +71,7 @@ struct ReducedGate {
 ReducedGate reduced_gate() {
   const io::SeriesConfig cfg = io::load_series(std::string(SHEARBOX_DATA_DIR) + "/synthetic/reduced.toml", {});
   ReducedGate g;
-  g.pairs = paired(cfg, 8);
+  g.pairs = paired(cfg, 24);
   std::vector<double> dpeak, dgrad;
   for (const auto& p : g.pairs) {
     dpeak.push_back(p.peak_fast / p.peak_paper - 1.0);
@@ -87,23 +88,19 @@ ReducedGate reduced_gate() {
 }
 }  // namespace
 
-TEST_CASE("fast protocol: paired peaks and gradients on 8 packings of the reduced specimen", "[fast_protocol][reduced]") {
+TEST_CASE("fast protocol: paired peaks and gradients on 24 packings of the reduced specimen", "[fast_protocol][reduced]") {
   // Kills: a fast profile whose step or speed shifts the peak (a step too large for the stiffest
   // contact or bond: 0.175 T_R = 2.2e-5 s here lowered the peaks by 1.4 % on average and by up to
   // 3.6 % at 150 N), or whose records fall at other displacements (the gradient's fit and the peak's
   // window would move).
   const ReducedGate g = reduced_gate();
   CHECK(std::abs(g.peak.mean) <= 0.02);
-  CHECK(std::abs(g.gradient.mean) <= 0.05);
-}
-
-// The third condition of the gate: the mean paired difference of the peaks within two standard errors
-// of zero. Not met (docs/benchmarks.md, the fast protocol: -0.09 % +- 0.04 %, the step and the speed
-// each shift the peaks by about 0.1 %, resolved because paired runs stay close), so it is registered
-// only with -DSHEARBOX_BLOCKED_GATES=ON.
-TEST_CASE("fast protocol: no resolved bias of the peaks on the reduced specimen", "[fast_protocol_bias]") {
-  const ReducedGate g = reduced_gate();
+  // No bias that the pairs resolve. Kills, besides the above, shifts far inside +-2 % but systematic:
+  // records every round(interval / step) steps instead of at the interval's times (on 8 packings
+  // -0.09 %, se 0.04 %), a shear up to inertial number 5e-4 instead of 2.5e-4 (on three blocks of 8
+  // packings -0.07, +0.07 and -0.25 %, the last at t = -2.6), a step of 0.175 T_R (-1.37 %).
   CHECK(std::abs(g.peak.mean) <= 2.0 * g.peak.se);
+  CHECK(std::abs(g.gradient.mean) <= 0.05);
 }
 
 TEST_CASE("fast protocol: the paper's specimen at 400 and 600 N", "[fast_protocol][paper_specimen]") {

@@ -104,7 +104,7 @@ namespace fast_protocol {
 constexpr double rayleigh_fraction = 0.125;  // test step <= this x the Rayleigh time of the smallest sphere
 constexpr double bond_fraction = 0.125;      // and <= this x sqrt(m / k) of the stiffest bond mode
 constexpr double speed_factor_max = 4.0;     // the shear at most this x protocol.shear_speed
-constexpr double inertial_max = 5e-4;        // and no faster than inertial number 5e-4 (quasi-static)
+constexpr double inertial_max = 2.5e-4;      // and no faster than inertial number 2.5e-4 (quasi-static)
 }  // namespace fast_protocol
 // Inertial number of the shear at a normal load, I = gamma_dot d sqrt(rho / sigma) (GDR MiDi 2004), with
 // the shear band ten mean diameters thick, gamma_dot = v / (10 d): I = v sqrt(rho / sigma) / 10.

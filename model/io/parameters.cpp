@@ -192,7 +192,7 @@ std::vector<Parameter> make_table() {
   t.push_back(choice("protocol", "profile", {"paper", "fast"}, T,
                      "the loading and the shear: the keys as given (\"paper\"), or \"fast\": the step 0.125 x min(the "
                      "Rayleigh time, the bonds' sqrt(m/k)) and the shear up to 4 x faster while the inertial number "
-                     "stays <= 5e-4, records at the same displacements (test_dt must stay 0; docs/theory.md)",
+                     "stays <= 2.5e-4, records at the same displacements (test_dt must stay 0; docs/theory.md)",
                      [](auto& c) -> auto& { return c.box.protocol_profile; }));
   t.push_back(number("protocol", "settle_speed", "m/s", open_closed(0, 10), S,
                      "settled when the largest particle speed is below this", [](auto& c) -> auto& { return c.box.settle_speed; }));

@@ -58,11 +58,14 @@ TEST_CASE("fast protocol: stiff bonds limit the step, the inertial number limits
   const ShearBoxConfig t = test_protocol(fast(c), 50.0);
   CHECK(t.test_dt == Approx(0.125 * std::sqrt(m / k)).epsilon(1e-12));
   CHECK(t.test_dt < 0.125 * rayleigh(0.0015, 1800.0, 2.88e6, 0.3));
-  // At 50 N, I0 = 2e-2 sqrt(1800 pi 0.016^2 / 50) / 10 = 3.40e-4: the factor is 5e-4 / I0 = 1.47, not 4.
-  const double I0 = 2e-2 * std::sqrt(1800.0 * pi_ * 0.016 * 0.016 / 50.0) / 10.0;
-  CHECK(t.shear_speed == Approx(2e-2 * 5e-4 / I0).epsilon(1e-12));
-  CHECK(inertial_number(t, t.shear_speed, 50.0) == Approx(5e-4).epsilon(1e-12));
-  CHECK(t.record_interval * t.shear_speed == Approx(c.record_interval * c.shear_speed));
+  // At 150 N, I0 = 2e-2 sqrt(1800 pi 0.016^2 / 150) / 10 = 1.96e-4: the factor is 2.5e-4 / I0 = 1.27, not 4.
+  const ShearBoxConfig t150 = test_protocol(fast(c), 150.0);
+  const double I0 = 2e-2 * std::sqrt(1800.0 * pi_ * 0.016 * 0.016 / 150.0) / 10.0;
+  CHECK(t150.shear_speed == Approx(2e-2 * 2.5e-4 / I0).epsilon(1e-12));
+  CHECK(inertial_number(t150, t150.shear_speed, 150.0) == Approx(2.5e-4).epsilon(1e-12));
+  CHECK(t150.record_interval * t150.shear_speed == Approx(c.record_interval * c.shear_speed));
+  // At 50 N, I0 = 3.40e-4 is already above the limit: the configured speed.
+  CHECK(t.shear_speed == c.shear_speed);
   SECTION("a configured speed beyond the limit is never lowered") {
     // Kills: a factor below 1 (a "fast" profile slower than the configuration).
     ShearBoxConfig quick = fast(c);
