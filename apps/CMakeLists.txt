@@ -107,6 +107,7 @@ add_exit_tests(refuses
     "calibrate_curves_in_mm|2|is the file in millimetres?|calibrate|--measured|@F@/curves_in_mm.csv|--config|@D@/golden/small.toml"
     "calibrate_load_beyond_rig|2|load_beyond_rig.csv: normal_load_N: 5e+06 N is more than the disk can apply|calibrate|--measured|@F@/load_beyond_rig.csv|--config|@D@/golden/small.toml"
     "calibrate_friction_tolerance_out_of_range|2|--friction-tolerance: Value 50 not in range|calibrate|--measured|@D@/golden/small_peaks.csv|--friction-tolerance|50"
+    "calibrate_protocol_not_allowed|2|--protocol: slow not in {paper,fast}|calibrate|--measured|@D@/golden/small_peaks.csv|--protocol|slow"
     "diagnose_json_is_a_folder|2|give the name of the JSON file|diagnose|--measured|${PROJECT_SOURCE_DIR}/verification/corpus/measured/ok_curves.csv|--json|${CMAKE_CURRENT_BINARY_DIR}"
     "diagnose_curves_in_mm|2|is the file in millimetres?|diagnose|--measured|@F@/curves_in_mm.csv|--config|@D@/golden/small.toml|--json|d.json"
     "diagnose_check_of_one_load_read|2|--packings 1 is not allowed|diagnose|--measured|${PROJECT_SOURCE_DIR}/verification/corpus/measured/ok_curves.csv|--check|${PROJECT_SOURCE_DIR}/verification/corpus/measured/one_load_curve.csv|--json|d.json|--packings|1"

@@ -6,6 +6,8 @@ Usage: scripts/step5_probes.py DIR/probes MEASURED.csv [--window 5]
 For every bond radius probed: the packing-mean peak at each load (the peak as the series defines it:
 maximum of the centred moving average of `window` records) and the sum of squared relative errors
 against the measured peaks that step 5 minimises. Shows how noisy that sum is between nearby radii.
+Probes of another bond shear strength or ball-ball friction (a leave-one-load-out rerun refits step 2
+on the other loads' cohesion; step 6 moves the friction) are listed apart, under their own heading.
 """
 import collections
 import csv
@@ -31,18 +33,24 @@ def main(argv):
     window = int(argv[argv.index("--window") + 1]) if "--window" in argv else 5
     with open(measured_csv) as f:
         measured = {float(r["normal_load_N"]): float(r["peak_shear_force_N"]) for r in csv.DictReader(f)}
-    runs = collections.defaultdict(dict)  # radius -> (seed, load) -> peak
+    runs = collections.defaultdict(dict)  # (tau_c, mu, radius) -> (seed, load) -> peak
     for path in glob.glob(os.path.join(probes, "*.csv")):
         key, _, rows = open(path).read().partition("\n#end-of-key\n")
         radius = float(re.search(r"\[bonds\][^\[]*?\nradius = ([0-9.eE+-]+)", key).group(1))
         seed = int(re.search(r"\nseed = (\d+)", key).group(1))
+        tau_c = float(re.search(r"\[bonds\][^\[]*?\nshear_strength = ([0-9.eE+-]+)", key).group(1))
+        mu = float(re.search(r"\nfriction_particle = ([0-9.eE+-]+)", key).group(1))
         load = float(re.search(r"# load ([0-9.eE+-]+)", key).group(1))
         forces = [float(line.split(",")[1]) for line in rows.strip().splitlines()]
-        runs[radius][(seed, load)] = peak(forces, window)
+        runs[(tau_c, mu, radius)][(seed, load)] = peak(forces, window)
     loads = sorted(measured)
-    print("R_B [mm]  " + "  ".join(f"{l:>7g} N" for l in loads) + "   sum of squared relative errors")
-    for radius in sorted(runs):
-        row, sse, cells = runs[radius], 0.0, []
+    heading = None
+    for tau_c, mu, radius in sorted(runs):
+        if (tau_c, mu) != heading:
+            heading = (tau_c, mu)
+            print(f"bond shear strength {tau_c:.6g} Pa, ball-ball friction {mu:g}")
+            print("R_B [mm]  " + "  ".join(f"{l:>7g} N" for l in loads) + "   sum of squared relative errors")
+        row, sse, cells = runs[(tau_c, mu, radius)], 0.0, []
         for load in loads:
             per = [v for (s, l), v in row.items() if l == load]
             if not per:

@@ -8,7 +8,9 @@
 // bonds crossing the shear plane cover it (n pi R_B^2 ~ box area), i.e. not for a bond radius drawn
 // freely below the particle radius (docs/calibration.md).
 //
-// Specimen: data/synthetic/reduced.toml. SHEARBOX_SYNTH_DRAWS (default 5) and SHEARBOX_SYNTH_SEED
+// Specimen: data/synthetic/reduced.toml, on the fast protocol (protocol.profile = "fast", as `shearbox
+// calibrate` runs by default; its equivalence gate with the paper's: docs/benchmarks.md) for the truth and
+// the calibration alike. SHEARBOX_SYNTH_DRAWS (default 5) and SHEARBOX_SYNTH_SEED
 // (default 20261212) choose the draws; the seed is printed, so any draw can be rerun.
 #include <catch2/catch.hpp>
 
@@ -39,11 +41,12 @@ double median(std::vector<double> v) {
 
 TEST_CASE("synthetic truth: the calibration recovers a drawn bond radius and shear modulus from DEM curves",
           "[validation][synthetic]") {
-  const io::SeriesConfig cfg = io::load_series(SHEARBOX_DATA_DIR "/synthetic/reduced.toml", {});
+  const io::SeriesConfig cfg = io::load_series(SHEARBOX_DATA_DIR "/synthetic/reduced.toml", {"protocol.profile=fast"});
   const int draws = static_cast<int>(env_or("SHEARBOX_SYNTH_DRAWS", 5));
   const auto seed = static_cast<unsigned>(env_or("SHEARBOX_SYNTH_SEED", 20261212));
   REQUIRE(draws >= 5);
-  std::printf("synthetic truth: %d draws, SHEARBOX_SYNTH_SEED=%u, specimen data/synthetic/reduced.toml\n", draws, seed);
+  std::printf("synthetic truth: %d draws, SHEARBOX_SYNTH_SEED=%u, specimen data/synthetic/reduced.toml, protocol.profile %s\n",
+              draws, seed, cfg.box.protocol_profile.c_str());
   std::mt19937_64 rng(seed);
   // Ranges: Table 1 has R_B = 1.2 mm and G = 2.88 MPa; both ranges exclude them.
   std::uniform_real_distribution<double> bond_radius(0.6e-3, 1.0e-3), log_g(std::log(3.5e6), std::log(6.0e6));
@@ -59,7 +62,7 @@ TEST_CASE("synthetic truth: the calibration recovers a drawn bond radius and she
   // Step 1's bracket for this rig: below 1 MPa the 1.5 mm spheres at 150 N overlap so much that the
   // disk passes through them (the escape guard stops the test); the truth range lies well inside.
   o.shear_modulus_min = 1e6;
-  o.shear_modulus_max = 1.5e7;  // dt = 1e-5 s stays below 0.2 x the Rayleigh time
+  o.shear_modulus_max = 1.5e7;  // the paper's dt = 1e-5 s stays below 0.2 x the Rayleigh time (the fast step follows G)
   runner::TestRunner sim(2);
 
   std::vector<double> err_rb, err_g;

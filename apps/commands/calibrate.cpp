@@ -57,7 +57,12 @@ Runner add_calibrate(CLI::App& app) {
                 "Never run step 6 (by default it runs when the calibrated friction angle misses the measured one)");
   sub->add_option("--friction-tolerance", o->friction_tolerance_deg,
                   "Step 6 runs when the calibrated friction angle misses the measured one by more than this [deg] (default 1)")
-      ->check(CLI::Range(0.0, 45.0));  sub->add_flag("!--no-leave-one-out", o->leave_one_out, "Skip the leave-one-load-out predictions");
+      ->check(CLI::Range(0.0, 45.0));
+  sub->add_option("--protocol", o->protocol,
+                  "protocol.profile of every probe: fast (default; equivalent to the paper's within its gate, "
+                  "docs/benchmarks.md) or paper (the paper's step and shear speed); a --set of protocol.profile wins")
+      ->check(CLI::IsMember({"paper", "fast"}));
+  sub->add_flag("!--no-leave-one-out", o->leave_one_out, "Skip the leave-one-load-out predictions");
   sub->add_flag("--overwrite", o->overwrite,
                 "Replace a non-empty --out folder of another calibration (the old one stays until this one has finished)");
   sub->add_flag("--force", o->force, "Run even when the memory or run-time estimate is beyond the guard's limit");

@@ -113,7 +113,7 @@ double inertial_number(const ShearBoxConfig& c, double shear_speed, double load)
 // largest bond radius; infinity without bonds.
 double bond_time(const ShearBoxConfig& c);
 // The protocol a test at this load runs. "paper": c. "fast": a copy on profile "paper" with
-// test_dt = 0.125 min(T_R, bond_time), the shear speed raised by f = min(4, 5e-4 / I) (never
+// test_dt = 0.125 min(T_R, bond_time), the shear speed raised by f = min(4, 2.5e-4 / I) (never
 // lowered) and the record interval divided by f, so that the records fall at the same displacements.
 ShearBoxConfig test_protocol(const ShearBoxConfig& c, double load);
 void validate(const ShearBoxConfig& c);

@@ -18,7 +18,6 @@ struct Bounds {
   bool lo_open, hi_open;
 };
 constexpr Bounds positive{0.0, inf, true, true};        // (0, inf): finite and > 0
-constexpr Bounds non_negative{0.0, inf, false, true};   // [0, inf)
 constexpr Bounds fraction{0.0, 1.0, false, false};      // [0, 1]
 Bounds open_closed(double lo, double hi) { return {lo, hi, true, false}; }
 Bounds closed(double lo, double hi) { return {lo, hi, false, false}; }

@@ -40,6 +40,7 @@ void command_fields(CalibrateOptions& o, Visit&& visit) {
   visit("friction_tolerance_deg", o.friction_tolerance_deg);
   visit("leave_one_out", o.leave_one_out);
   visit("bond_strength", o.bond_strength);
+  visit("protocol", o.protocol);
 }
 
 json command_json(CalibrateOptions o) {  // the paths made absolute
@@ -61,6 +62,8 @@ void read_command(const fs::path& dir, CalibrateOptions& o) {
   if (j.contains("measured") && j["measured"].is_string()) j["measured"] = json::array({j["measured"]});
   // Written before step 6 ran by default: such a calibration continues as it began, without it.
   if (!j.contains("fit_friction_when_missed")) o.fit_friction_when_missed = false;
+  // Written before --protocol existed: the probes ran the configuration's protocol.profile.
+  if (!j.contains("protocol")) o.protocol.clear();
   command_fields(o, [&](const char* key, auto& field) {
     if (!j.contains(key)) return;
     try {
@@ -106,6 +109,7 @@ json summary_json(const CalibrationRun& run) {
   return {{"version", build::version},
           {"commit", build::commit},
           {"law", run.base.box.law},
+          {"protocol_profile", run.base.box.protocol_profile},
           {"loads", jl},
           {"mohr_coulomb", {{"cohesion_Pa", mc_sim.cohesion_Pa}, {"friction_angle_deg", mc_sim.friction_angle_deg},
                             {"r_squared", mc_sim.r_squared}, {"area_m2", mc_sim.area_m2}, {"intercept_N", mc_sim.intercept_N},
@@ -144,7 +148,11 @@ CalibrationRun run_calibration(CalibrateOptions o, const std::atomic<bool>* stop
       read_command(o.resume, o);
       o.out = o.resume;
     }
-    const io::SeriesConfig cfg = io::load_series(o.config, o.sets);
+    if (!o.protocol.empty() && o.protocol != "paper" && o.protocol != "fast")
+      throw io::ConfigError("--protocol " + o.protocol + " is not allowed: paper or fast");
+    std::vector<std::string> sets = o.sets;  // --protocol first, so that a --set of protocol.profile wins
+    if (!o.protocol.empty()) sets.insert(sets.begin(), "protocol.profile=" + o.protocol);
+    const io::SeriesConfig cfg = io::load_series(o.config, sets);
     const auto data = io::read_measured(o.measured, 2, io::shear_area(cfg));  // stresses on the series' area
     io::check_measured(data, cfg, io::joined(o.measured));
     const calibration::Measured m = io::to_measured(data);
@@ -200,8 +208,9 @@ CalibrationRun run_calibration(CalibrateOptions o, const std::atomic<bool>* stop
     journal = std::make_unique<io::ProbeJournal>(sim, out / "probes", cfg);
   }
   const auto& loads = m.normal_loads_N;
-  say(formatted("shearbox calibrate: %zu loads (%s), %d packing(s) (seeds %u ...), step 5 by %s", loads.size(),
-              m.curves.empty() ? "peaks only" : "curves", o.packings, opt.seeds.front(), o.fit.c_str()));
+  say(formatted("shearbox calibrate: %zu loads (%s), %d packing(s) (seeds %u ...), step 5 by %s, protocol %s", loads.size(),
+              m.curves.empty() ? "peaks only" : "curves", o.packings, opt.seeds.front(), o.fit.c_str(),
+              cfg.box.protocol_profile.c_str()));
   calibration::Result& r = run.result;
   try {
     r = calibration::calibrate(m, cfg.box, opt, sim);
@@ -300,7 +309,8 @@ std::string calibration_report(const CalibrationRun& run) {
                "friction angle [deg]", mc_meas.friction_angle_deg, mc_sim.friction_angle_deg);
   t += formatted("(bond area pi R_B^2 = %.3g m^2 against the smallest sphere's cross-section %.3g m^2)\n",
                pi * r.bond_radius_m.value * r.bond_radius_m.value, pi * cfg.box.radius_min * cfg.box.radius_min);
-  t += formatted("%zu shear tests run, %zu taken from the probe journal\n", run.tests_run, run.tests_from_journal);
+  t += formatted("%zu shear tests run, %zu taken from the probe journal; protocol.profile %s\n", run.tests_run,
+                 run.tests_from_journal, cfg.box.protocol_profile.c_str());
   return t;
 }
 

@@ -27,6 +27,10 @@ struct CalibrateOptions {
   bool fit_friction = false, leave_one_out = true;            // * --fit-friction, --no-leave-one-out
   bool fit_friction_when_missed = true;                       // * --no-fit-friction clears it
   double friction_tolerance_deg = 1.0;                        // * --friction-tolerance
+  // * --protocol: protocol.profile for every probe, set before --set ("fast" by default: it passed its
+  // equivalence gate with the paper's, docs/benchmarks.md). Empty: the configuration's own (a folder
+  // written before the option existed resumes so).
+  std::string protocol = "fast";
   std::string out, resume;                                    // --out, --resume
   bool overwrite = false, force = false;                      // --overwrite, --force
 };

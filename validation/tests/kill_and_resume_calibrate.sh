@@ -27,6 +27,8 @@ import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])
 for d in (a, b):
     d["calibration"].pop("shear_tests_run")
+if a.get("protocol_profile") != "fast":  # calibrate's default (--protocol), kept by --resume
+    sys.exit("FAIL: protocol_profile is %r, not calibrate's default \"fast\"" % a.get("protocol_profile"))
 if a != b:
     sys.exit("FAIL: the resumed calibration differs from the uninterrupted one")
 PY
