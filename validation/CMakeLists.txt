@@ -1,6 +1,5 @@
 # Validation against the paper (label validation) and the golden shear-box regression (label regression).
 add_executable(validation_tests
-  main.cpp
   test_mohr_coulomb_table2.cpp
   test_shear_physics.cpp
   test_regression.cpp
@@ -17,7 +16,7 @@ add_executable(validation_tests
   test_fast_protocol.cpp
   test_backend_codec.cpp
 )
-target_link_libraries(validation_tests PRIVATE dem_io dem_generated Catch2::Catch2)
+target_link_libraries(validation_tests PRIVATE dem_io dem_generated catch_main)
 target_compile_definitions(validation_tests PRIVATE SHEARBOX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 include(Catch)
 # COST: about the seconds a test took in a clean-clone CI run, so that `ctest -j2` starts the longest first.

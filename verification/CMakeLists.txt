@@ -13,8 +13,12 @@ add_library(dem_verification
 target_include_directories(dem_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dem_verification PUBLIC dem_rig PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
+# Catch2's main, compiled once for both test executables (Catch2 v2 is a single header: its runner is
+# the costliest translation unit of the sanitizer build).
+add_library(catch_main STATIC tests/main.cpp)
+target_link_libraries(catch_main PUBLIC Catch2::Catch2)
+
 add_executable(verification_tests
-  tests/main.cpp
   tests/test_catalogue.cpp
   tests/test_units.cpp
   tests/test_history_and_impact.cpp
@@ -33,7 +37,7 @@ add_executable(verification_tests
   tests/test_bond_kernels.cpp
   tests/test_contact_kernels.cpp
 )
-target_link_libraries(verification_tests PRIVATE dem_verification dem_io Catch2::Catch2 ZLIB::ZLIB)
+target_link_libraries(verification_tests PRIVATE dem_verification dem_io catch_main ZLIB::ZLIB)
 target_include_directories(verification_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(verification_tests PRIVATE SHEARBOX_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus")
 
