@@ -42,6 +42,10 @@ if(SHEARBOX_BLOCKED_GATES)
   set_tests_properties("diagnose: twin experiments find the hidden effect" PROPERTIES
                        LABELS "validation;twin;nightly" TIMEOUT 3000)
 endif()
+# Studies: measurements run by hand, not tests (docs/diagnosis.md, detection limits).
+add_executable(detection_limits studies/detection_limits.cpp)
+target_link_libraries(detection_limits PRIVATE dem_io CLI11::CLI11)
+target_compile_definitions(detection_limits PRIVATE SHEARBOX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 discover_tests(validation_tests regression_cases "[regression]" regression fast)
 discovered_test_cost(regression_cases "golden shear-box time series" 100)
 # Corrupt checkpoints and samples (docs/reliability.md): seconds, so also under the sanitizers.

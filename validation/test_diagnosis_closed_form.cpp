@@ -123,6 +123,22 @@ TEST_CASE("diagnosis: a softer packing is the packing's stiffness, not more slac
   }
 }
 
+TEST_CASE("diagnosis: a seating slack longer than the initial-stiffness range is named, that part not compared",
+          "[validation]") {
+  // 1.2 mm of slack leaves a single measured point in the first 1 mm (the range of calibration step 1).
+  // Kills: a diagnosis refused because one part of its report cannot be computed.
+  Setup s({{107, -0.04}, {108, -0.01}, {109, 0.01}, {110, 0.04}}, Deviation::stiffness);
+  const double d0 = 1.2e-3;
+  const auto r = s.diagnose(0.0, 0.0, d0);
+  REQUIRE(r.effect == "seating_offset");
+  CHECK(r.value == Approx(d0).epsilon(0.03));
+  REQUIRE(r.curve_parts.size() == 3);
+  for (const auto& c : r.curve_parts) {
+    CHECK(std::isnan(c.gradient_measured_N_m));
+    CHECK(c.peak_measured_N > 0.0);
+  }
+}
+
 TEST_CASE("diagnosis: the dilation channel pins a seating offset the packings' stiffness blurs", "[validation]") {
   // Packings 8.5 % apart in initial gradient (sd) but dilating alike; the truth 24 % softer (2.4 sd).
   Setup s({{107, -0.12}, {108, -0.03}, {109, 0.03}, {110, 0.12}}, Deviation::stiffness);

@@ -67,11 +67,15 @@ void set_shear_modulus(ShearBoxConfig& c, double G) {
 
 Measured simulate_measured(Simulator& sim, const ShearBoxConfig& truth, const std::vector<double>& loads,
                            int peak_window, double noise, std::uint64_t noise_seed, std::vector<Curve>* curves_out) {
+  return measured_from_curves(sim.shear({truth}, loads)[0], loads, peak_window, noise, noise_seed, curves_out);
+}
+
+Measured measured_from_curves(std::vector<Curve> curves, const std::vector<double>& loads, int peak_window,
+                              double noise, std::uint64_t noise_seed, std::vector<Curve>* curves_out) {
   Measured m;
   m.normal_loads_N = loads;
-  auto curves = sim.shear({truth}, loads);
   for (std::size_t l = 0; l < loads.size(); ++l) {
-    Curve& c = curves[0][l];
+    Curve& c = curves[l];
     if (noise > 0.0) {
       std::mt19937_64 rng(noise_seed * 1000003ull + static_cast<std::uint64_t>(std::llround(loads[l] * 1000.0)));
       std::normal_distribution<double> white(0.0, noise * curve_peak(c, peak_window));

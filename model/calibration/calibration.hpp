@@ -138,6 +138,11 @@ Measured simulate_measured(Simulator& sim, const ShearBoxConfig& truth, const st
                            int peak_window, double noise = 0.0, std::uint64_t noise_seed = 0,
                            std::vector<Curve>* curves_out = nullptr);
 
+// The same from curves already run (one per load, in the loads' order): the noise and peaks of
+// simulate_measured, for curves that were transformed first (a load train applied to a clean run).
+Measured measured_from_curves(std::vector<Curve> curves, const std::vector<double>& loads, int peak_window,
+                              double noise = 0.0, std::uint64_t noise_seed = 0, std::vector<Curve>* curves_out = nullptr);
+
 // The peak of a curve as the series defines it (maximum of the centred moving average).
 double curve_peak(const Curve& c, int window);
 

@@ -319,11 +319,16 @@ CurveParts curve_parts(double load, const std::vector<double>& x, const std::vec
       bf.push_back(base_f[k]);
     }
   if (bx.empty()) throw DiagnosisError("curve parts at " + short_number(load) + " N: the base model reaches no measured point");
-  try {
+  // The initial stiffness needs 3 points in the range, of the data and of the base where it reaches them; a
+  // curve whose seating slack spans the range has fewer, and this part is then not compared (NaN).
+  auto in_range = [gradient_range_m](const std::vector<double>& at) {
+    return std::count_if(at.begin(), at.end(), [gradient_range_m](double v) { return v >= 0.0 && v <= gradient_range_m; });
+  };
+  if (in_range(x) >= 3 && in_range(bx) >= 3) {
     c.gradient_measured_N_m = calibration::initial_gradient(x, f, gradient_range_m);
     c.gradient_base_N_m = calibration::initial_gradient(bx, bf, gradient_range_m);
-  } catch (const calibration::CalibrationError& e) {
-    throw DiagnosisError("curve parts at " + short_number(load) + " N: " + e.what());
+  } else {
+    c.gradient_measured_N_m = c.gradient_base_N_m = nan;
   }
   const auto km = static_cast<std::size_t>(std::max_element(f.begin(), f.end()) - f.begin());
   const auto kb = static_cast<std::size_t>(std::max_element(bf.begin(), bf.end()) - bf.begin());

@@ -116,7 +116,8 @@ struct DiagnosisError : std::runtime_error {
 // measured curve at one load against the base model's packing mean at the same displacements.
 struct CurveParts {
   double normal_load_N = 0.0;
-  // initial stiffness: least-squares slope of F over 0 <= x <= gradient_range [N/m]
+  // initial stiffness: least-squares slope of F over 0 <= x <= gradient_range [N/m]; NaN when fewer than 3
+  // measured points lie there
   double gradient_measured_N_m = 0.0, gradient_base_N_m = 0.0;
   // peak: the largest force and where it is [N], [m]
   double peak_measured_N = 0.0, peak_base_N = 0.0, peak_at_measured_m = 0.0, peak_at_base_m = 0.0;
@@ -127,7 +128,8 @@ struct CurveParts {
   double dilation_measured_m = 0.0, dilation_base_m = 0.0;
 };
 // x, f (and dilation, or empty): the measured curve; base_f, base_dilation: the base model at the same x
-// (NaN where it does not reach). Throws DiagnosisError when fewer than 3 points lie in the gradient range.
+// (NaN where it does not reach). The initial stiffness is NaN when fewer than 3 measured points lie in the
+// gradient range (a seating slack as long as the range).
 CurveParts curve_parts(double normal_load_N, const std::vector<double>& x, const std::vector<double>& f,
                        const std::vector<double>& dilation, const std::vector<double>& base_f,
                        const std::vector<double>& base_dilation, double gradient_range_m);

@@ -131,8 +131,8 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
   for (const auto& c : r.curve_parts)
     j["curve_parts"].push_back(
         {{"normal_load_N", c.normal_load_N},
-         {"initial_stiffness", {{"measured_N_m", c.gradient_measured_N_m}, {"base_N_m", c.gradient_base_N_m},
-                                {"relative_error", c.gradient_base_N_m / c.gradient_measured_N_m - 1.0},
+         {"initial_stiffness", {{"measured_N_m", num(c.gradient_measured_N_m)}, {"base_N_m", num(c.gradient_base_N_m)},
+                                {"relative_error", num(c.gradient_base_N_m / c.gradient_measured_N_m - 1.0)},
                                 {"range_m", opt.gradient_range_m}}},
          {"peak", {{"measured_N", c.peak_measured_N}, {"base_N", c.peak_base_N},
                    {"relative_error", c.peak_base_N / c.peak_measured_N - 1.0},
@@ -158,7 +158,12 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
   rep << "\nWhere the base model misses (base against measured, by part of the curve)\n";
   rep << "   N [N]   initial stiffness [N/mm]        peak [N] (at [mm])                 post-peak    dilation at the end [mm]\n";
   for (const auto& c : r.curve_parts) {
-    char post[32], dil[64];
+    char post[32], dil[64], stiff[64];
+    if (std::isnan(c.gradient_measured_N_m))
+      std::snprintf(stiff, sizeof stiff, "%-30s", "   too few points in range");
+    else
+      std::snprintf(stiff, sizeof stiff, "%8.2f vs %8.2f (%+6.1f %%)", 1e-3 * c.gradient_base_N_m,
+                    1e-3 * c.gradient_measured_N_m, 100.0 * (c.gradient_base_N_m / c.gradient_measured_N_m - 1.0));
     if (std::isnan(c.post_peak_mean_N))
       std::snprintf(post, sizeof post, "%12s", "none");
     else
@@ -167,9 +172,8 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
       std::snprintf(dil, sizeof dil, "%s", "not measured");
     else
       std::snprintf(dil, sizeof dil, "%.3f vs %.3f", 1e3 * c.dilation_base_m, 1e3 * c.dilation_measured_m);
-    std::snprintf(line, sizeof line, "%8.1f   %8.2f vs %8.2f (%+6.1f %%)   %7.2f vs %7.2f (%+6.1f %%, %.2f vs %.2f)  %s    %s\n",
-                  c.normal_load_N, 1e-3 * c.gradient_base_N_m, 1e-3 * c.gradient_measured_N_m,
-                  100.0 * (c.gradient_base_N_m / c.gradient_measured_N_m - 1.0), c.peak_base_N, c.peak_measured_N,
+    std::snprintf(line, sizeof line, "%8.1f   %s   %7.2f vs %7.2f (%+6.1f %%, %.2f vs %.2f)  %s    %s\n",
+                  c.normal_load_N, stiff, c.peak_base_N, c.peak_measured_N,
                   100.0 * (c.peak_base_N / c.peak_measured_N - 1.0), 1e3 * c.peak_at_base_m, 1e3 * c.peak_at_measured_m,
                   post, dil);
     rep << line;

@@ -67,7 +67,12 @@ TEST_CASE("curve parts: no post-peak part when the data peak at the end, no dila
   CHECK(c.peak_at_measured_m == Approx(4e-3));
   CHECK(c.peak_at_base_m == Approx(3e-3));  // the last point the base reaches, not a NaN taken as the largest
   CHECK(c.peak_base_N == Approx(90.0 * std::tanh(3.0)).epsilon(1e-12));
-  // Too few points within the gradient range: refused by name.
-  const std::vector<double> sparse{0.0, 2e-3, 4e-3}, sf{0.0, 50.0, 90.0};
-  CHECK_THROWS_WITH(curve_parts(400.0, sparse, sf, {}, sf, {not_a_number, not_a_number, not_a_number}, 1e-3), Catch::Contains("400 N"));
+  // Too few points within the gradient range (a seating slack as long as the range): that part is not
+  // compared, the others are. Kills: a diagnosis refused for the slack it should name.
+  const std::vector<double> sparse{0.0, 1e-3, 2e-3, 4e-3}, sf{0.0, 0.0, 50.0, 90.0}, sb{0.0, 20.0, 60.0, 80.0};
+  const auto p = curve_parts(400.0, sparse, sf, {}, sb, {not_a_number, not_a_number, not_a_number, not_a_number}, 1e-3);
+  CHECK(std::isnan(p.gradient_measured_N_m));
+  CHECK(std::isnan(p.gradient_base_N_m));
+  CHECK(p.peak_measured_N == 90.0);
+  CHECK(p.peak_base_N == 80.0);
 }
