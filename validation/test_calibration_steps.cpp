@@ -286,6 +286,56 @@ TEST_CASE("step 1 alone: the shear modulus whose initial gradient matches the me
 }
 
 namespace {
+// The closed form, refusing every probe the DEM would refuse (validate: the time step against the
+// Rayleigh time of the probe's G).
+struct ValidatingSimulator : ClosedFormSimulator {
+  std::vector<std::vector<calibration::Curve>> shear(const std::vector<ShearBoxConfig>& packings,
+                                                     const std::vector<double>& loads) override {
+    for (const auto& c : packings) validate(c);
+    return ClosedFormSimulator::shear(packings, loads);
+  }
+};
+}  // namespace
+
+TEST_CASE("step 1 on spheres finer than the paper's: no probe stiffer than the time step allows", "[validation]") {
+  // 0.4 x the paper's radii at its 1e-5 s step: 0.2 x the Rayleigh time reaches the step at G_cap, well
+  // below the bracket's 5e7 Pa. Kills: a bracket walked past G_cap (the DEM refuses such a probe after
+  // a calibration's worth of tests), and a root beyond G_cap reported as an unexplained "no root".
+  ValidatingSimulator sim;
+  sim.scatter = balanced().scatter;
+  ShearBoxConfig fine = defaults;
+  fine.radius_min *= 0.4;
+  fine.radius_max *= 0.4;
+  const double G_cap = shear_modulus_for_rayleigh_time(fine.soil, fine.radius_min, fine.dt / 0.2);
+  REQUIRE(G_cap < Options{}.shear_modulus_max);
+  const double G_base = fine.soil.shear_modulus();
+  REQUIRE(G_cap > G_base);  // the walk's first doubling from the base meets the cap
+  REQUIRE(G_cap < 2.0 * G_base);
+  auto truth = [&](double G) {  // the base itself at another G, on a packing without scatter
+    ShearBoxConfig t = fine;
+    t.seed = 0;
+    set_shear_modulus(t, G);
+    return t;
+  };
+  SECTION("a truth just below the cap is recovered, in a bracket that ends at the cap") {
+    const double G = 4.5e6;  // where the closed form's gradient is linear in G (its peak beyond the range)
+    REQUIRE(G > G_base);
+    REQUIRE(G < G_cap);
+    Calibration k = begin_calibration(measured_from(sim, truth(G), loads, true), fine, options(), sim);
+    step1_shear_modulus(k);
+    CHECK(k.current.soil.shear_modulus() == Approx(G).epsilon(5e-4));
+    CHECK(std::any_of(k.result.log.begin(), k.result.log.end(),
+                      [](const std::string& line) { return line.find("G searched up to") != std::string::npos; }));
+  }
+  SECTION("a truth above it is refused, naming the step and the cap") {
+    ClosedFormSimulator lab;  // the truth is a measurement, not a probe: it need not be a valid DEM run
+    const Measured stiff = measured_from(lab, truth(3.0 * G_cap), loads, true);
+    Calibration s = begin_calibration(stiff, fine, options(), sim);
+    CHECK_THROWS_WITH(step1_shear_modulus(s), Catch::Contains("needs a stiffer soil") && Catch::Contains("protocol.dt = 1e-05"));
+  }
+}
+
+namespace {
 // The same configuration with its bonds switched off (a sand), and the base of the cohesionless cases.
 ShearBoxConfig cohesionless(ShearBoxConfig c) {
   c.bonds_enabled = false;

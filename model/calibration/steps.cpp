@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 
 #include "core/text.hpp"
+#include "materials/materials.hpp"
 #include "numerics/solvers.hpp"
 
 namespace dem::calibration {
@@ -105,6 +106,17 @@ Pooled pooled_minimum(const std::vector<double>& lx, const std::vector<std::vect
   const double dt = (tmax - tmin) / steps, tb = tmin + dt * best;
   out.lx = x0 + (out.inside ? numerics::brent_min(sse, tb - dt, tb, tb + dt, fbest, 1e-10, 100) : tb);
   return out;
+}
+// The stiffest G a probe may take: protocol.dt and protocol.test_dt must stay <= 0.2 x the Rayleigh time
+// of the smallest sphere (validate in experiments/shear_box.hpp), and that time falls as G rises. On
+// spheres finer than the paper's the default step caps the bracket below Options::shear_modulus_max.
+double stiffest_probe(const ShearBoxConfig& c, const Options& o) {
+  const double step = std::max(c.dt, c.test_dt);
+  return std::min(o.shear_modulus_max, (1.0 - 1e-9) * shear_modulus_for_rayleigh_time(c.soil, c.radius_min, step / 0.2));
+}
+std::string capped_by_step(const ShearBoxConfig& c, double G_max) {
+  return "G searched up to " + short_number(G_max) + " Pa, the stiffest whose Rayleigh time allows protocol.dt = " +
+         short_number(std::max(c.dt, c.test_dt)) + " s (0.2 x); a smaller protocol.dt searches higher";
 }
 }  // namespace
 
@@ -216,8 +228,10 @@ void steps1_and_5_jointly(Calibration& k) {
   std::vector<double> run_loads{loads.front()};
   for (std::size_t l : at)
     if (l != 0) run_loads.push_back(loads[l]);
+  const double G_max = stiffest_probe(cur, o);
+  if (G_max < o.shear_modulus_max) r.log.push_back("steps 1 and 5 together: " + capped_by_step(cur, G_max));
   const double lo[2] = {std::log(o.shear_modulus_min), std::log(o.bond_radius_min_factor * cur.radius_min)};
-  const double hi[2] = {std::log(o.shear_modulus_max), std::log(o.bond_radius_max_factor * cur.radius_min)};
+  const double hi[2] = {std::log(G_max), std::log(o.bond_radius_max_factor * cur.radius_min)};
   int evaluations = 0;
   auto residuals = [&](const double x[2]) {
     ShearBoxConfig c = cur;
@@ -406,14 +420,23 @@ void step1_shear_modulus(Calibration& k) {
     for (double x : v) sum += x;
     return sum / double(v.size());
   };
-  double a = std::clamp(k.current.soil.shear_modulus(), o.shear_modulus_min, o.shear_modulus_max);
+  const double G_max = stiffest_probe(k.current, o);
+  double a = std::clamp(k.current.soil.shear_modulus(), o.shear_modulus_min, G_max);
   const double fa = mean_mismatch(a);
   const double factor = fa < 0.0 ? 2.0 : 0.5;
-  double b = a;
+  double b = a, fb = fa;
   for (int walk = 0; walk < 12; ++walk) {
-    b = std::clamp(a * factor, o.shear_modulus_min, o.shear_modulus_max);
-    if (b == a || (mean_mismatch(b) < 0.0) != (fa < 0.0)) break;
+    b = std::clamp(a * factor, o.shear_modulus_min, G_max);
+    if (b == a) break;
+    fb = mean_mismatch(b);
+    if ((fb < 0.0) != (fa < 0.0)) break;
     a = b;
+  }
+  if (std::max(a, b) == G_max && G_max < o.shear_modulus_max) {
+    if ((fb < 0.0) == (fa < 0.0))
+      throw CalibrationError("step 1: the measured gradient " + short_number(g_meas) + " N/m needs a stiffer soil than " +
+                             capped_by_step(k.current, G_max));
+    k.result.log.push_back("step 1: " + capped_by_step(k.current, G_max));
   }
   const Search s = search_root(k, "step 1: shear modulus [Pa] from the gradient " + short_number(g_meas) + " N/m at " +
                                       short_number(low.normal_load_N) + " N",

@@ -29,6 +29,11 @@ double rayleigh_time(const Material& m, double radius) {
   return pi * radius * std::sqrt(m.density / m.shear_modulus()) / (0.1631 * m.poisson_ratio + 0.8766);
 }
 
+double shear_modulus_for_rayleigh_time(const Material& m, double radius, double t) {
+  const double root = pi * radius / (t * (0.1631 * m.poisson_ratio + 0.8766));
+  return m.density * root * root;
+}
+
 PairParams PairParams::make(double Estar, double Gstar, double beta, double mu, double restitution, double mu_r) {
   return {Estar, Gstar, beta, mu, restitution, mu_r, std::sqrt(2.0 * Estar), std::sqrt(8.0 * Gstar)};
 }

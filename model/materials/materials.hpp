@@ -46,6 +46,8 @@ double damping_ratio(double restitution);
 
 // Rayleigh time step T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766), R the smallest radius (EDEM manual).
 double rayleigh_time(const Material& m, double radius);
+// Its inverse in G, the Poisson ratio and density held: G = rho (pi R / (t (0.1631 nu + 0.8766)))^2.
+double shear_modulus_for_rayleigh_time(const Material& m, double radius, double t);
 
 // Per-material-pair tables. Particles and walls both name a material index; a wall contact uses the
 // rigid-wall mixing of the particle's material and the pair material of the (particle, wall) pair.

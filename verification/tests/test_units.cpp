@@ -35,6 +35,17 @@ TEST_CASE("damping ratio: closed form and range", "[verification]") {
   CHECK_THROWS(damping_ratio(1.2));
 }
 
+TEST_CASE("Rayleigh time: a hand value, and the shear modulus that gives a time back", "[verification]") {
+  // EDEM's T_R = pi R sqrt(rho / G) / (0.1631 nu + 0.8766): R = 2 mm, rho = 2600 kg/m^3, nu = 0.3, G = 1e7 Pa.
+  Material m{"soil", 2.0 * 1e7 * 1.3, 0.3, 2600.0};
+  const double hand = M_PI * 2e-3 * std::sqrt(2600.0 / 1e7) / (0.1631 * 0.3 + 0.8766);
+  CHECK(rayleigh_time(m, 2e-3) == Approx(hand).epsilon(1e-14));
+  // Kills: an inverse that forgets the square, or the Poisson term.
+  CHECK(shear_modulus_for_rayleigh_time(m, 2e-3, hand) == Approx(1e7).epsilon(1e-12));
+  m.young_modulus = 2.0 * shear_modulus_for_rayleigh_time(m, 1e-3, 2.5e-5) * 1.3;
+  CHECK(rayleigh_time(m, 1e-3) == Approx(2.5e-5).epsilon(1e-12));
+}
+
 TEST_CASE("the registry names every law and finds them by name", "[verification]") {
   const auto names = law_names();
   REQUIRE(names.size() == std::tuple_size_v<AllLaws>);
