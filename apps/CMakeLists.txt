@@ -111,6 +111,7 @@ add_exit_tests(refuses
     "diagnose_json_is_a_folder|2|give the name of the JSON file|diagnose|--measured|${PROJECT_SOURCE_DIR}/verification/corpus/measured/ok_curves.csv|--json|${CMAKE_CURRENT_BINARY_DIR}"
     "diagnose_curves_in_mm|2|is the file in millimetres?|diagnose|--measured|@F@/curves_in_mm.csv|--config|@D@/golden/small.toml|--json|d.json"
     "diagnose_check_of_one_load_read|2|--packings 1 is not allowed|diagnose|--measured|${PROJECT_SOURCE_DIR}/verification/corpus/measured/ok_curves.csv|--check|${PROJECT_SOURCE_DIR}/verification/corpus/measured/one_load_curve.csv|--json|d.json|--packings|1"
+    "diagnose_protocol_not_allowed|2|--protocol: slow not in {paper,fast}|diagnose|--measured|${PROJECT_SOURCE_DIR}/verification/corpus/measured/ok_curves.csv|--json|d.json|--protocol|slow"
     "diagnose_threshold_positive|2|--threshold 5 is not allowed: a delta_BIC from -100 to -2|diagnose|--measured|${PROJECT_SOURCE_DIR}/verification/corpus/measured/ok_curves.csv|--json|d.json|--threshold|5"
     "size_guard|2|the guard refuses more than|check|@F@/huge_rig.toml"
     "size_guard_forced|0|expected particles|check|@F@/huge_rig.toml|--force"

@@ -51,6 +51,10 @@ Runner add_diagnose(CLI::App& app) {
                   "delta_BIC an effect (and a second one) must reach to be named, -100 ... -2 (default -10; docs/diagnosis.md)");
   sub->add_flag("--dilation", o->dilation, "Fit the measured dilation_m beside the force (every training curve needs it)");
   sub->add_option("--work", o->work, "Probe journal folder (default OUT.json.d); rerun the command to resume");
+  sub->add_option("--protocol", o->protocol,
+                  "protocol.profile of every test: fast (default; equivalent to the paper's within its gate, "
+                  "docs/benchmarks.md) or paper (the paper's step and shear speed); a --set of protocol.profile wins")
+      ->check(CLI::IsMember({"paper", "fast"}));
   sub->add_flag("--force", o->force, "Run even when the memory or run-time estimate is beyond the guard's limit");
   return [sub, o] { return sub->parsed() ? run_diagnose(*o) : -1; };
 }

@@ -40,7 +40,11 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
       throw io::ConfigError("--json " + o.json_out + " is a folder; give the name of the JSON file to write");
     if (const fs::path parent = fs::absolute(o.json_out).parent_path(); !fs::is_directory(parent))
       throw io::ConfigError("--json " + o.json_out + ": the folder " + parent.string() + " does not exist");
-    cfg = io::load_series(o.config, o.sets);
+    if (o.protocol != "paper" && o.protocol != "fast")
+      throw io::ConfigError("--protocol " + o.protocol + " is not allowed: paper or fast");
+    std::vector<std::string> sets = o.sets;  // --protocol first, so that a --set of protocol.profile wins
+    sets.insert(sets.begin(), "protocol.profile=" + o.protocol);
+    cfg = io::load_series(o.config, sets);
     const auto train_data = io::read_measured(o.measured, 2, io::shear_area(cfg));  // stresses on the series' area
     io::check_measured(train_data, cfg, io::joined(o.measured));
     train = io::to_measured(train_data);
@@ -80,7 +84,7 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
   io::ProbeJournal journal(dem_sim, work / "probes", cfg);
   say("shearbox diagnose: " + std::to_string(train.normal_loads_N.size()) + " training load(s), " +
       (check.normal_loads_N.empty() ? std::string("leave-one-load-out") : std::to_string(check.normal_loads_N.size()) + " held-out load(s)") +
-      ", " + std::to_string(o.packings) + " packings of the frozen base model");
+      ", " + std::to_string(o.packings) + " packings of the frozen base model, protocol " + cfg.box.protocol_profile);
   calibration::Simulator& sim = dem_sim;
   diagnosis::Result r;
   try {
@@ -94,6 +98,7 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
 
   json j;
   j["effect"] = r.effect;
+  j["protocol_profile"] = cfg.box.protocol_profile;
   j["parameter"] = parameter_json(r.effect, r.value, r.ci_lo, r.ci_hi, r.fit_lo, r.fit_hi, r.packing_sd_log);
   j["candidates"] = json::array();
   for (const auto& c : r.candidates)
@@ -146,7 +151,8 @@ DiagnosisRun run_diagnosis(const DiagnoseOptions& o, const std::atomic<bool>* st
   fs::path stem = fs::path(o.json_out);
   stem.replace_extension("");
   std::ostringstream rep;
-  rep << "shearbox diagnose --measured " << io::joined(o.measured) << (o.check.empty() ? "" : " --check " + o.check) << "\n\n";
+  rep << "shearbox diagnose --measured " << io::joined(o.measured) << (o.check.empty() ? "" : " --check " + o.check)
+      << " (protocol.profile " << cfg.box.protocol_profile << ")\n\n";
   rep << "Base model against the data (residual = measured - base mean of " << opt.seeds.size() << " packings)\n";
   rep << "   N [N]   rmse [N]   mean [N]   floor [N]   by range: first / second / last third [N]\n";
   char line[256];

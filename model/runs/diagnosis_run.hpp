@@ -21,6 +21,9 @@ struct DiagnoseOptions {
   double threshold = -10.0;                             // --threshold: delta_BIC an effect must reach
   bool dilation = false;                                // --dilation
   bool force = false;                                   // --force
+  // --protocol: protocol.profile of every test, set before --set (so a --set of it wins): "fast" by
+  // default, as calibrate's probes (it passed its equivalence gate, docs/benchmarks.md), or "paper".
+  std::string protocol = "fast";
 };
 
 struct DiagnosisRun {

@@ -4,7 +4,7 @@
 # (one file per stage, kPa and mm), and `shearbox diagnose` reads both files back with the box's
 # configuration. Gated: the hidden effect named, its value within 20 % and inside the reported ci95 (which
 # contains the fit's own interval and says how it was made), the chosen effect set holding it, and the
-# curve parts reported for both loads (with the dilation the files carry).
+# curve parts reported for both loads (with the dilation the files carry), on diagnose's default protocol.
 set -euo pipefail
 shearbox=$1 data=$2 scripts=$3 work=$4
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
@@ -24,6 +24,9 @@ ok = ok and p["ci_method"] == "profile_likelihood+packing_refits" and p["ci95"][
 chosen = [e for e in d["effects"] if e["chosen"]]
 print("effect set", d["effect_set"], "of", len(d["effects"]), "sets")
 ok = ok and len(chosen) == 1 and chosen[0]["names"] == d["effect_set"] and "box_friction" in d["effect_set"]
+# diagnose's default protocol (--protocol fast), said in the JSON
+print("protocol", d.get("protocol_profile"))
+ok = ok and d.get("protocol_profile") == "fast"
 parts = d["curve_parts"]
 ok = ok and [c["normal_load_N"] for c in parts] == [50.0, 100.0] and all(c["dilation"]["measured_m"] is not None for c in parts)
 for c in parts:
