@@ -32,8 +32,9 @@ set_tests_properties("calibration: synthetic truth recovered from DEM curves" PR
                      LABELS "validation;synthetic;nightly" TIMEOUT 3000 COST 1000)
 # The twin experiments of the diagnosis: 25 draws with hidden effects on the twin specimen, eight base
 # packings. The diagnosis is blocked on this gate: it passes on its seed, but of two more seeds one names a
-# clean draw (1 of 5) and one fits 13 of 19 parameters within 20 % (docs/diagnosis.md, a threshold for
-# eight packings), so it is not part of the default test set, unchanged, until it passes on any seed:
+# clean draw (1 of 5) and one fits 13 of 19 parameters within 20 % (pooled 42 of 54, gate 80 %), and the
+# specimen that would meet it costs about five times the CI's share (docs/diagnosis.md, why the gate stays
+# blocked), so it is not part of the default test set, unchanged, until it passes on any seed:
 #   cmake -S . -B build -DSHEARBOX_BLOCKED_GATES=ON && ctest --test-dir build -L twin --output-on-failure
 option(SHEARBOX_BLOCKED_GATES "Register the gated tests that do not pass yet (the diagnosis' twin experiments)" OFF)
 if(SHEARBOX_BLOCKED_GATES)
